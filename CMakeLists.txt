@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.20)
+project(vkd LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenMesh REQUIRED CONFIG)   # CGAL ships a broken FindOpenMesh: use the package's config
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(Catch2 2 REQUIRED)
+find_library(MPFR_LIB mpfr REQUIRED)
+find_library(GMP_LIB gmp REQUIRED)
+find_library(GMPXX_LIB gmpxx REQUIRED)
+
+# --- core library: no CGAL, no Embree in these sources -------------------------------------
+add_library(vkd_core STATIC
+  src/vkd/error.cpp
+  src/vkd/exact_number.cpp
+  src/vkd/scene_io.cpp
+  src/vkd/case_io.cpp
+  src/vkd/json_out.cpp
+  src/vkd/atomic_file.cpp
+  src/vkd/closed_form.cpp
+)
+target_include_directories(vkd_core PUBLIC src)
+target_link_libraries(vkd_core PUBLIC nlohmann_json::nlohmann_json ${GMPXX_LIB} ${MPFR_LIB} ${GMP_LIB}
+                      PRIVATE OpenMeshCore)
+target_compile_options(vkd_core PRIVATE -Wall -Wextra)
+
+# --- exact reference: the only code that names a CGAL kernel -------------------------------
+add_library(vkd_reference STATIC
+  reference/vkd/exact_domains.cpp
+)
+target_include_directories(vkd_reference PUBLIC reference)
+target_link_libraries(vkd_reference PUBLIC vkd_core PRIVATE CGAL::CGAL)
+target_compile_definitions(vkd_reference PRIVATE CGAL_USE_GMPXX=1)
+
+# --- command-line tool ---------------------------------------------------------------------
+add_executable(vkd tools/vkd/main.cpp)
+target_link_libraries(vkd PRIVATE vkd_reference vkd_core CLI11::CLI11)
+set_target_properties(vkd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# --- tests ---------------------------------------------------------------------------------
+enable_testing()
+add_executable(vkd_tests
+  tests/src/polygon_integral_test.cpp
+  tests/src/scene_io_test.cpp
+  tests/src/exact_number_test.cpp
+  tests/reference/exact_factor_test.cpp
+  tests/reference/visibility_test.cpp
+)
+target_link_libraries(vkd_tests PRIVATE vkd_reference vkd_core Catch2::Catch2WithMain)
+target_compile_definitions(vkd_tests PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                              VKD_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+include(Catch)
+catch_discover_tests(vkd_tests)
+add_test(NAME cli_contract COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/cli_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})

@@ -1,0 +1,83 @@
+// exact_domains.h: exact kernel domains and normalization factors (the reference). No CGAL type
+// appears in this header: CGAL stays inside exact_domains.cpp.
+#pragma once
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vkd/case.h"
+#include "vkd/exact_number.h"
+#include "vkd/kernel.h"
+#include "vkd/scene.h"
+
+namespace vkd {
+
+/// One planar piece of a domain: a polygon with holes on scene triangle `triangle`. Rings are
+/// given in scene units, the exact vertices rounded to double (outer ring first, then holes).
+struct DomainPiece {
+  std::size_t triangle = 0;
+  std::vector<std::vector<Vec3>> rings;
+  SqrtSum area;             ///< exact area of the piece
+  SqrtSum kernel_integral;  ///< exact F of the piece; the pieces of a domain sum to its factor
+};
+
+/// A set of surface pieces D with its exact factor F(D) and area.
+struct Domain {
+  SqrtSum factor, area;
+  std::vector<DomainPiece> pieces;  ///< filled when ExactOptions::keep_pieces
+};
+
+struct ExactOptions {
+  bool keep_pieces = false;    ///< keep the polygons (for VTK output and sample-based checks)
+  bool ancestors = true;       ///< compute V(y, x, a_j); false: observer side only (reported skipped)
+};
+
+struct PhotonVisibility {
+  bool observer_visible = false;  ///< p visible from y
+  bool ancestor_visible = false;  ///< x visible from the photon's ancestor
+};
+
+struct ExactQueryResult {
+  Domain full;                      ///< all scene surfaces clipped to B(x)
+  std::optional<Domain> observer;   ///< D(y, x), when there is an observer
+  std::vector<Domain> ancestors;    ///< V(y, x, a_j), in case order
+  std::vector<PhotonVisibility> photons;
+  std::vector<std::string> skipped; ///< stages that were provably unnecessary or not asked for
+  double time_s = 0;
+};
+
+/// The exact reference over one scene: an AABB tree over its triangles is built once.
+class ExactReference {
+ public:
+  explicit ExactReference(const Scene& scene);
+  ~ExactReference();
+  ExactReference(const ExactReference&) = delete;
+  ExactReference& operator=(const ExactReference&) = delete;
+
+  /// Factors of one query: box B(x) of half-widths k.h, observer y (optional), ancestors a_j.
+  ExactQueryResult query(const KernelBox& k, const Vec3& x, const std::optional<Vec3>& y,
+                         const std::vector<Vec3>& ancestors, const std::vector<PhotonProbe>& photons,
+                         const ExactOptions& opt = {}) const;
+
+  /// Exact point-to-point visibility: true when the open segment (v, p) crosses no scene
+  /// triangle except coplanar ones and those whose plane contains v or p, and except the
+  /// triangles listed in `exclude` (e.g. the triangles the endpoints lie on, by index).
+  bool visible(const Vec3& v, const Vec3& p, const std::vector<std::size_t>& exclude = {}) const;
+
+  /// The factor of the tangent plane of triangle t at x: the whole plane of t clipped to B(x),
+  /// no visibility. Zero for a degenerate triangle.
+  SqrtSum tangent_factor(const KernelBox& k, const Vec3& x, std::size_t t) const;
+
+  /// Indices of the triangles that contain x exactly (closed triangles), in scene order.
+  std::vector<std::size_t> triangles_containing(const Vec3& x) const;
+
+  const Scene& scene() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vkd

@@ -1,0 +1,39 @@
+// case.h: a vkd case: scene, kernel box, observer and queries (the JSON case file).
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vkd/geometry.h"
+#include "vkd/kernel.h"
+#include "vkd/scene.h"
+
+namespace vkd {
+
+/// A photon to validate point-to-point: its position p and its ancestor (previous path vertex).
+struct PhotonProbe {
+  Vec3 p{}, ancestor{};
+};
+
+/// One estimation point x with the ancestor positions a_j whose V(y, x, a_j) factors are wanted.
+struct Query {
+  Vec3 x{};
+  std::vector<Vec3> ancestors;
+  std::vector<PhotonProbe> photons;
+};
+
+struct Case {
+  std::string path;  ///< the case file, for messages
+  Scene scene;
+  KernelBox kernel;
+  std::optional<Vec3> observer;
+  std::vector<Query> queries;
+  std::vector<std::string> warnings;  ///< unknown keys and scene warnings
+};
+
+/// Reads a case file. Throws InputError naming the file (and the line for JSON syntax errors, the
+/// key path for bad values): malformed JSON, a missing or bad scene, h <= 0 or not finite, a query
+/// without x, non-finite numbers, ancestors or photons without an observer. Unknown keys are warned.
+Case load_case(const std::string& path);
+
+}  // namespace vkd

@@ -1,0 +1,146 @@
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "vkd/case.h"
+#include "vkd/error.h"
+
+namespace vkd {
+
+namespace {
+
+using nlohmann::json;
+
+struct Reader {
+  std::string file;
+  std::vector<std::string>* warnings;
+
+  [[noreturn]] void fail(const std::string& where, const std::string& msg) const {
+    throw input_error(file, 0, where + ": " + msg);
+  }
+  void known(const json& obj, const std::string& where, std::set<std::string> keys) const {
+    for (auto it = obj.begin(); it != obj.end(); ++it)
+      if (!keys.count(it.key())) warnings->push_back(file + ": " + where + ": unknown key '" + it.key() + "' ignored");
+  }
+  double number(const json& v, const std::string& where) const {
+    if (!v.is_number()) fail(where, "expected a number");
+    double d = v.get<double>();
+    if (!std::isfinite(d)) fail(where, "number is not finite");
+    return d;
+  }
+  Vec3 point(const json& v, const std::string& where) const {
+    if (!v.is_array() || v.size() != 3) fail(where, "expected [x, y, z]");
+    return {number(v[0], where + "[0]"), number(v[1], where + "[1]"), number(v[2], where + "[2]")};
+  }
+};
+
+long line_of(const std::string& text, std::size_t byte) {
+  long line = 1;
+  for (std::size_t i = 0; i < byte && i < text.size(); ++i)
+    if (text[i] == '\n') ++line;
+  return line;
+}
+
+}  // namespace
+
+Case load_case(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw input_error(path, 0, "cannot open case file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    auto p = what.find("syntax error");
+    throw input_error(path, line_of(text, e.byte == 0 ? 0 : e.byte - 1),
+                      "malformed JSON: " + (p == std::string::npos ? what : what.substr(p)));
+  }
+  Case c;
+  c.path = path;
+  Reader r{path, &c.warnings};
+  if (!j.is_object()) r.fail("case", "expected a JSON object");
+  r.known(j, "case", {"scene", "kernel", "observer", "queries", "lights", "materials", "camera", "name", "note"});
+
+  // scene
+  if (!j.contains("scene") || !j["scene"].is_object()) r.fail("scene", "missing (an object with \"triangles\" or \"file\")");
+  const json& js = j["scene"];
+  r.known(js, "scene", {"triangles", "file"});
+  if (js.contains("file")) {
+    if (!js["file"].is_string()) r.fail("scene.file", "expected a path");
+    std::filesystem::path mp = js["file"].get<std::string>();
+    if (mp.is_relative()) mp = std::filesystem::path(path).parent_path() / mp;
+    c.scene = load_mesh(mp.string());
+  } else if (js.contains("triangles")) {
+    const json& jt = js["triangles"];
+    if (!jt.is_array()) r.fail("scene.triangles", "expected an array of triangles");
+    for (std::size_t t = 0; t < jt.size(); ++t) {
+      std::string w = "scene.triangles[" + std::to_string(t) + "]";
+      if (!jt[t].is_array() || jt[t].size() != 3) r.fail(w, "expected three vertices [[x,y,z],[x,y,z],[x,y,z]]");
+      c.scene.triangles.push_back({r.point(jt[t][0], w + "[0]"), r.point(jt[t][1], w + "[1]"), r.point(jt[t][2], w + "[2]")});
+    }
+    c.scene.stats.faces = c.scene.triangles.size();
+    analyze_scene(c.scene, path + ": scene");
+  } else {
+    r.fail("scene", "needs \"triangles\" or \"file\"");
+  }
+  if (c.scene.triangles.empty()) r.fail("scene", "empty scene: no triangles");
+  for (auto& w : c.scene.warnings) c.warnings.push_back(w);
+
+  // kernel
+  if (!j.contains("kernel") || !j["kernel"].is_object()) r.fail("kernel", "missing (an object with \"h\")");
+  const json& jk = j["kernel"];
+  r.known(jk, "kernel", {"h"});
+  if (!jk.contains("h")) r.fail("kernel.h", "missing");
+  if (jk["h"].is_array()) {
+    if (jk["h"].size() != 3) r.fail("kernel.h", "expected one number or [hx, hy, hz]");
+    c.kernel.h = r.point(jk["h"], "kernel.h");
+  } else {
+    double h = r.number(jk["h"], "kernel.h");
+    c.kernel.h = {h, h, h};
+  }
+  for (int m = 0; m < 3; ++m)
+    if (!(c.kernel.h[m] > 0)) r.fail("kernel.h", "half-widths must be > 0");
+
+  if (j.contains("observer") && !j["observer"].is_null()) c.observer = r.point(j["observer"], "observer");
+
+  // queries
+  if (!j.contains("queries") || !j["queries"].is_array()) r.fail("queries", "missing (an array of {\"x\": [x,y,z]})");
+  const json& jq = j["queries"];
+  for (std::size_t q = 0; q < jq.size(); ++q) {
+    std::string w = "queries[" + std::to_string(q) + "]";
+    const json& o = jq[q];
+    if (!o.is_object()) r.fail(w, "expected an object");
+    r.known(o, w, {"x", "ancestors", "photons", "note"});
+    if (!o.contains("x")) r.fail(w, "query without x");
+    Query qu;
+    qu.x = r.point(o["x"], w + ".x");
+    if (o.contains("ancestors")) {
+      if (!o["ancestors"].is_array()) r.fail(w + ".ancestors", "expected an array of points");
+      for (std::size_t a = 0; a < o["ancestors"].size(); ++a)
+        qu.ancestors.push_back(r.point(o["ancestors"][a], w + ".ancestors[" + std::to_string(a) + "]"));
+    }
+    if (o.contains("photons")) {
+      if (!o["photons"].is_array()) r.fail(w + ".photons", "expected an array of {\"p\", \"ancestor\"}");
+      for (std::size_t a = 0; a < o["photons"].size(); ++a) {
+        std::string wp = w + ".photons[" + std::to_string(a) + "]";
+        const json& ph = o["photons"][a];
+        if (!ph.is_object() || !ph.contains("p") || !ph.contains("ancestor")) r.fail(wp, "expected {\"p\": [..], \"ancestor\": [..]}");
+        r.known(ph, wp, {"p", "ancestor", "power", "tri"});
+        qu.photons.push_back({r.point(ph["p"], wp + ".p"), r.point(ph["ancestor"], wp + ".ancestor")});
+      }
+    }
+    if ((!qu.ancestors.empty() || !qu.photons.empty()) && !c.observer)
+      r.fail(w, "ancestors and photons need an observer (\"observer\": [x, y, z])");
+    c.queries.push_back(std::move(qu));
+  }
+  if (c.queries.empty()) r.fail("queries", "no queries");
+  return c;
+}
+
+}  // namespace vkd

@@ -1,0 +1,45 @@
+#include "vkd/closed_form.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "vkd/plane_frame.h"
+#include "vkd/polygon_integral.h"
+
+namespace vkd {
+
+ClosedForm closed_form_full(const std::vector<Triangle>& triangles, const KernelBox& k, const Vec3& x) {
+  ClosedForm r;
+  const std::array<double, 3> lo = {-k.h[0], -k.h[1], -k.h[2]}, hi = {k.h[0], k.h[1], k.h[2]};
+  for (const Triangle& t : triangles) {
+    bool out = false;
+    for (int m = 0; m < 3 && !out; ++m) {
+      double mn = std::min({t[0][m], t[1][m], t[2][m]}) - x[m], mx = std::max({t[0][m], t[1][m], t[2][m]}) - x[m];
+      out = mn > hi[m] || mx < lo[m];
+    }
+    if (out) continue;
+    std::array<std::array<double, 3>, 3> loc;
+    for (int v = 0; v < 3; ++v)
+      for (int m = 0; m < 3; ++m) loc[v][m] = t[v][m] - x[m];
+    PlaneFrame<double> f;
+    if (!f.init(loc)) continue;
+    std::vector<Pt2<double>> ring = f.ccw_ring(loc);
+    for (const auto& hp : f.box_halfplanes(lo, hi)) {
+      ring = clip_halfplane(ring, hp);
+      if (ring.size() < 3) break;
+    }
+    if (ring.size() < 3) continue;
+    RingIntegral<double> ri;
+    auto to_u = [&](const Pt2<double>& p) {
+      auto P = f.lift(p);
+      return std::array<double, 3>{P[0] / k.h[0], P[1] / k.h[1], P[2] / k.h[2]};
+    };
+    add_ring(ri, ring, ring[0], to_u);
+    const double elem = std::sqrt(f.N[0] * f.N[0] + f.N[1] * f.N[1] + f.N[2] * f.N[2]) / std::fabs(f.N[f.k]);
+    if (ri.kernel > 0) r.full += ri.kernel * elem * (27.0 / 64.0);
+    if (ri.area > 0) r.area += ri.area * elem;
+  }
+  return r;
+}
+
+}  // namespace vkd

@@ -1,0 +1,145 @@
+#include "vkd/exact_number.h"
+
+#include <mpfr.h>
+
+#include <stdexcept>
+#include <vector>
+
+namespace vkd {
+
+namespace {
+
+// Removes square factors p^2 of small primes from n (n > 0), multiplying them into s.
+void reduce_radicand(mpz_class& n, mpz_class& s) {
+  static const std::vector<unsigned long> primes = [] {
+    std::vector<unsigned long> p;
+    for (unsigned long c = 2; c < 200; ++c) {
+      bool prime = true;
+      for (unsigned long d : p)
+        if (c % d == 0) prime = false;
+      if (prime) p.push_back(c);
+    }
+    return p;
+  }();
+  // Powers of 4 are common (inputs are binary fractions): strip them first.
+  mp_bitcnt_t z = mpz_scan1(n.get_mpz_t(), 0);
+  if (z >= 2) {
+    mp_bitcnt_t even = z & ~mp_bitcnt_t(1);
+    n >>= even;
+    s <<= even / 2;
+  }
+  for (unsigned long p : primes) {
+    unsigned long p2 = p * p;
+    while (mpz_divisible_ui_p(n.get_mpz_t(), p2)) {
+      mpz_divexact_ui(n.get_mpz_t(), n.get_mpz_t(), p2);
+      s *= p;
+    }
+  }
+  mpz_class r;
+  if (mpz_perfect_square_p(n.get_mpz_t())) {
+    mpz_sqrt(r.get_mpz_t(), n.get_mpz_t());
+    s *= r;
+    n = 1;
+  }
+}
+
+struct Mpfr {
+  mpfr_t v;
+  explicit Mpfr(mpfr_prec_t p) { mpfr_init2(v, p); }
+  ~Mpfr() { mpfr_clear(v); }
+  Mpfr(const Mpfr&) = delete;
+  Mpfr& operator=(const Mpfr&) = delete;
+};
+
+// lo <= value <= hi at precision p (every term is >= 0, so directed roundings bound the sum).
+void eval(const std::map<mpz_class, mpq_class>& terms, mpfr_prec_t p, Mpfr& lo, Mpfr& hi) {
+  mpfr_set_zero(lo.v, 1);
+  mpfr_set_zero(hi.v, 1);
+  Mpfr a(p), b(p);
+  for (const auto& [m, c] : terms) {
+    for (int dir = 0; dir < 2; ++dir) {
+      mpfr_rnd_t r = dir == 0 ? MPFR_RNDD : MPFR_RNDU;
+      mpfr_set_z(a.v, m.get_mpz_t(), r);
+      mpfr_sqrt(a.v, a.v, r);
+      mpfr_set_q(b.v, c.get_mpq_t(), r);
+      mpfr_mul(a.v, a.v, b.v, r);
+      Mpfr& acc = dir == 0 ? lo : hi;
+      mpfr_add(acc.v, acc.v, a.v, r);
+    }
+  }
+}
+
+}  // namespace
+
+void SqrtSum::add(const mpq_class& c, const mpq_class& r) {
+  if (c < 0 || r < 0) throw std::logic_error("SqrtSum: negative term");
+  if (c == 0 || r == 0) return;
+  // sqrt(a/b) = sqrt(a b) / b
+  mpz_class n = r.get_num() * r.get_den();
+  mpz_class s = 1;
+  reduce_radicand(n, s);
+  mpq_class coef = c * mpq_class(s, r.get_den());
+  coef.canonicalize();
+  terms_[n] += coef;
+}
+
+void SqrtSum::add_times_norm(const mpq_class& c, const mpq_class v[3]) {
+  add(c, v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
+void SqrtSum::add(const SqrtSum& o) {
+  for (const auto& [m, c] : o.terms_) terms_[m] += c;
+}
+
+bool SqrtSum::termwise_le(const SqrtSum& o) const {
+  for (const auto& [m, c] : terms_) {
+    auto it = o.terms_.find(m);
+    if (it == o.terms_.end() ? c > 0 : c > it->second) return false;
+  }
+  return true;
+}
+
+double SqrtSum::to_double() const {
+  if (terms_.empty()) return 0.0;
+  for (mpfr_prec_t p = 128; p <= (1 << 20); p *= 2) {
+    Mpfr lo(p), hi(p);
+    eval(terms_, p, lo, hi);
+    double a = mpfr_get_d(lo.v, MPFR_RNDN), b = mpfr_get_d(hi.v, MPFR_RNDN);
+    if (a == b) return a;
+  }
+  throw std::runtime_error("SqrtSum::to_double: could not round (value on a rounding boundary?)");
+}
+
+void SqrtSum::bounds(double& lo_d, double& hi_d) const {
+  Mpfr lo(128), hi(128);
+  eval(terms_, 128, lo, hi);
+  lo_d = mpfr_get_d(lo.v, MPFR_RNDD);
+  hi_d = mpfr_get_d(hi.v, MPFR_RNDU);
+}
+
+std::string SqrtSum::to_decimal(int digits) const {
+  if (digits < 1 || digits > 100) throw std::invalid_argument("digits must be in 1..100");
+  if (terms_.empty()) return "0";
+  for (mpfr_prec_t p = 64 + mpfr_prec_t(digits * 3.33); p <= (1 << 20); p *= 2) {
+    Mpfr lo(p), hi(p);
+    eval(terms_, p, lo, hi);
+    mpfr_exp_t elo, ehi;
+    char* slo = mpfr_get_str(nullptr, &elo, 10, digits, lo.v, MPFR_RNDN);
+    char* shi = mpfr_get_str(nullptr, &ehi, 10, digits, hi.v, MPFR_RNDN);
+    std::string a(slo), b(shi);
+    mpfr_free_str(slo);
+    mpfr_free_str(shi);
+    if (a == b && elo == ehi) {
+      // a = d1 d2 ... dD, value = 0.d1d2... x 10^elo
+      std::string out;
+      out += a[0];
+      if (a.size() > 1) out += "." + a.substr(1);
+      long e = long(elo) - 1;
+      if (e != 0) out += "e" + std::to_string(e);
+      return out;
+    }
+  }
+  throw std::runtime_error("SqrtSum::to_decimal: could not round (value on a rounding boundary?)");
+}
+
+}  // namespace vkd

@@ -1,0 +1,68 @@
+// plane_frame.h: a triangle's plane, parameterized by two scene axes (projection coordinates).
+#pragma once
+#include <array>
+#include <utility>
+#include <vector>
+
+#include "vkd/geometry.h"
+#include "vkd/polygon_integral.h"
+
+namespace vkd {
+
+/// The plane of a non-degenerate triangle ABC, with N = (B-A) x (C-A). Points of the plane are
+/// written by their coordinates along axes i = (k+1)%3 and j = (k+2)%3, where k is the axis of the
+/// largest |N_k|; the k-coordinate is lifted back from the plane equation. The map is an affine
+/// bijection, so areas scale by |N| / |N_k| (the caller's area element, the only square root).
+template <class T>
+struct PlaneFrame {
+  std::array<T, 3> A, N;
+  int k = 2, i = 0, j = 1;
+  T alpha, beta, gamma;  // p_k = alpha p_i + beta p_j + gamma
+
+  /// False when the triangle is degenerate (N = 0): it has no plane and no area.
+  bool init(const std::array<std::array<T, 3>, 3>& tri) {
+    std::array<T, 3> e1, e2;
+    for (int m = 0; m < 3; ++m) {
+      A[m] = tri[0][m];
+      e1[m] = tri[1][m] - tri[0][m];
+      e2[m] = tri[2][m] - tri[0][m];
+    }
+    N = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    auto absT = [](const T& v) { return v < T(0) ? T(-v) : v; };
+    k = 0;
+    for (int m = 1; m < 3; ++m)
+      if (absT(N[m]) > absT(N[k])) k = m;
+    if (N[k] == T(0)) return false;
+    i = (k + 1) % 3;
+    j = (k + 2) % 3;
+    alpha = -N[i] / N[k];
+    beta = -N[j] / N[k];
+    gamma = A[k] - alpha * A[i] - beta * A[j];
+    return true;
+  }
+  Pt2<T> project(const std::array<T, 3>& p) const { return {p[i], p[j]}; }
+  std::array<T, 3> lift(const Pt2<T>& q) const {
+    std::array<T, 3> p;
+    p[i] = q[0];
+    p[j] = q[1];
+    p[k] = alpha * q[0] + beta * q[1] + gamma;
+    return p;
+  }
+  /// Signed value N . (p - A): zero on the plane, its sign tells the side.
+  T side(const std::array<T, 3>& p) const {
+    return N[0] * (p[0] - A[0]) + N[1] * (p[1] - A[1]) + N[2] * (p[2] - A[2]);
+  }
+  /// The triangle's vertices in projection coordinates, counter-clockwise.
+  std::vector<Pt2<T>> ccw_ring(const std::array<std::array<T, 3>, 3>& tri) const {
+    std::vector<Pt2<T>> r = {project(tri[0]), project(tri[1]), project(tri[2])};
+    if (N[k] < T(0)) std::swap(r[1], r[2]);
+    return r;
+  }
+  /// The half-planes (c0 p_i + c1 p_j + c2 >= 0) of the box lo <= p <= hi, in this frame.
+  std::vector<std::array<T, 3>> box_halfplanes(const std::array<T, 3>& lo, const std::array<T, 3>& hi) const {
+    return {{T(1), T(0), -lo[i]}, {T(-1), T(0), hi[i]}, {T(0), T(1), -lo[j]},
+            {T(0), T(-1), hi[j]}, {alpha, beta, gamma - lo[k]}, {-alpha, -beta, hi[k] - gamma}};
+  }
+};
+
+}  // namespace vkd
