@@ -43,7 +43,12 @@ target_link_libraries(vkd_reference PUBLIC vkd_core PRIVATE CGAL::CGAL)
 target_compile_definitions(vkd_reference PRIVATE CGAL_USE_GMPXX=1)
 
 # --- command-line tool ---------------------------------------------------------------------
-add_executable(vkd tools/vkd/main.cpp)
+add_executable(vkd
+  tools/vkd/main.cpp
+  tools/vkd/cmd_factor.cpp
+  # --- further subcommands: one line each
+)
+target_include_directories(vkd PRIVATE tools/vkd)
 target_link_libraries(vkd PRIVATE vkd_reference vkd_core CLI11::CLI11)
 set_target_properties(vkd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

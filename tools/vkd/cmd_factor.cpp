@@ -1,0 +1,103 @@
+// vkd factor CASE.json --method NAME: normalization factors of every query, as JSON on stdout.
+#include <chrono>
+#include <memory>
+
+#include "command.h"
+#include "vkd/closed_form.h"
+#include "vkd/error.h"
+#include "vkd/exact_domains.h"
+
+namespace vkd::cli {
+
+namespace {
+
+struct FactorOptions {
+  std::string case_path;
+  std::string method = "exact";
+  int digits = 0;                   // 0: 17 significant digits (the correctly rounded double)
+  std::string sides = "ancestors";  // observer | ancestors
+  std::string out;                  // optional output file (written atomically); stdout otherwise
+  int samples = 512;                // stochastic methods
+  unsigned long long seed = 0;
+};
+
+ojson exact_query_json(const ExactQueryResult& r, bool photons, int digits) {
+  ojson jq;
+  jq["full"] = exact_number(r.full.factor, digits);
+  if (r.observer) {
+    jq["observer"] = exact_number(r.observer->factor, digits);
+    jq["ancestors"] = ojson::array();
+    for (const auto& d : r.ancestors) jq["ancestors"].push_back(exact_number(d.factor, digits));
+  }
+  ojson a;
+  a["full"] = exact_number(r.full.area, digits);
+  if (r.observer) {
+    a["observer"] = exact_number(r.observer->area, digits);
+    a["ancestors"] = ojson::array();
+    for (const auto& d : r.ancestors) a["ancestors"].push_back(exact_number(d.area, digits));
+  }
+  jq["area"] = a;
+  if (photons) {
+    jq["photons"] = ojson::array();
+    for (const auto& p : r.photons)
+      jq["photons"].push_back({{"observer_visible", p.observer_visible}, {"ancestor_visible", p.ancestor_visible}});
+  }
+  jq["skipped"] = r.skipped;
+  jq["time_s"] = number17(r.time_s);
+  return jq;
+}
+
+int run_factor(const FactorOptions& o) {
+  Case c = load_case(o.case_path);
+  print_warnings(c);
+  ojson j;
+  j["method"] = o.method;
+  j["queries"] = ojson::array();
+  if (o.method == "exact") {
+    ExactReference ref(c.scene);
+    ExactOptions eo;
+    eo.ancestors = o.sides == "ancestors";
+    for (const auto& q : c.queries) {
+      ExactQueryResult r = ref.query(c.kernel, q.x, c.observer, q.ancestors, q.photons, eo);
+      j["queries"].push_back(exact_query_json(r, !q.photons.empty(), o.digits));
+    }
+  } else if (o.method == "closed-form") {
+    for (const auto& q : c.queries) {
+      auto t0 = std::chrono::steady_clock::now();
+      ClosedForm r = closed_form_full(c.scene.triangles, c.kernel, q.x);
+      double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      ojson jq;
+      jq["full"] = number17(r.full);
+      jq["area"] = {{"full", number17(r.area)}};
+      jq["stderr"] = {{"full", number17(0)}};
+      jq["time_s"] = number17(dt);
+      j["queries"].push_back(jq);
+    }
+  }
+  // --- further methods ------------------------------------------------------------------------
+  else {
+    throw InputError("unknown method '" + o.method + "' (exact, closed-form)");
+  }
+  emit_json(j, o.out);
+  return 0;
+}
+
+}  // namespace
+
+Command add_factor(CLI::App& app) {
+  auto o = std::make_shared<FactorOptions>();
+  auto* sub = app.add_subcommand("factor", "normalization factors of a case's queries, as JSON");
+  sub->add_option("case", o->case_path, "case file (JSON)")->required();
+  sub->add_option("--method", o->method, "exact | closed-form");
+  sub->add_option("--digits", o->digits, "significant digits of exact values (1..50; default 17)")
+      ->check(CLI::Range(1, 50));
+  sub->add_option("--sides", o->sides, "observer: D(y,x) only; ancestors: also V(y,x,a_j) (default)")
+      ->check(CLI::IsMember({"observer", "ancestors"}));
+  sub->add_option("--samples", o->samples, "samples per query for stochastic methods (default 512)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--seed", o->seed, "random seed (default 0)");
+  sub->add_option("--out", o->out, "write the JSON to this file (atomically) instead of stdout");
+  return {sub, [o] { return run_factor(*o); }};
+}
+
+}  // namespace vkd::cli

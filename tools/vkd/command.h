@@ -1,0 +1,28 @@
+// command.h: how the vkd CLI's subcommands plug in. Each cmd_*.cpp adds one subcommand: it fills
+// an options struct from the command line and calls the library.
+#pragma once
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "vkd/case.h"
+#include "vkd/json_out.h"
+
+namespace vkd::cli {
+
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;  ///< returns the exit code; throws InputError for bad input (exit 2)
+};
+
+/// Prints the case's warnings (unknown keys, degenerate or duplicated triangles) to stderr.
+void print_warnings(const Case& c);
+/// Writes JSON to `out` atomically, or to stdout when `out` is empty.
+void emit_json(const ojson& j, const std::string& out);
+
+Command add_factor(CLI::App& app);
+// --- further subcommands: one declaration each ---------------------------------------------
+
+}  // namespace vkd::cli
