@@ -1,5 +1,6 @@
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -38,8 +39,12 @@ struct Reader {
 };
 
 long line_of(const std::string& text, std::size_t byte) {
+  std::size_t end = std::min(byte, text.size());
+  if (end == text.size()) {  // an error at the end of the input belongs to the last line with text
+    while (end > 0 && (text[end - 1] == '\n' || text[end - 1] == '\r' || text[end - 1] == ' ')) --end;
+  }
   long line = 1;
-  for (std::size_t i = 0; i < byte && i < text.size(); ++i)
+  for (std::size_t i = 0; i < end; ++i)
     if (text[i] == '\n') ++line;
   return line;
 }
@@ -60,6 +65,15 @@ Case load_case(const std::string& path) {
     auto p = what.find("syntax error");
     throw input_error(path, line_of(text, e.byte == 0 ? 0 : e.byte - 1),
                       "malformed JSON: " + (p == std::string::npos ? what : what.substr(p)));
+  } catch (const json::exception& e) {  // e.g. number overflow (1e999): find the token's line
+    std::string what = e.what();
+    long line = 0;
+    auto a = what.find('\''), b = what.rfind('\'');
+    if (a != std::string::npos && b > a) {
+      auto at = text.find(what.substr(a + 1, b - a - 1));
+      if (at != std::string::npos) line = line_of(text, at);
+    }
+    throw input_error(path, line, "malformed JSON: " + what);
   }
   Case c;
   c.path = path;
