@@ -39,7 +39,7 @@ add_library(vkd_reference STATIC
   reference/vkd/exact_domains.cpp
 )
 target_include_directories(vkd_reference PUBLIC reference)
-target_link_libraries(vkd_reference PUBLIC vkd_core PRIVATE CGAL::CGAL)
+target_link_libraries(vkd_reference PUBLIC vkd_core PRIVATE CGAL::CGAL TBB::tbb)
 target_compile_definitions(vkd_reference PRIVATE CGAL_USE_GMPXX=1)
 
 # --- command-line tool ---------------------------------------------------------------------

@@ -13,6 +13,8 @@
 #include <CGAL/Polygon_set_2.h>
 #include <CGAL/Polygon_with_holes_2.h>
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -51,17 +53,86 @@ Q dotq(const Q3& a, const Q3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2
 double down(const Q& q) { return std::nextafter(q.get_d(), -HUGE_VAL); }
 double up(const Q& q) { return std::nextafter(q.get_d(), HUGE_VAL); }
 
-// A linear functional f(q) = n . (q - o) on 3-D points.
+using IV = CGAL::Interval_nt<>;  // certified interval arithmetic: a filter, never a decision
+using IV3 = std::array<IV, 3>;
+IV iv(const Q& q) { return IV(CGAL::to_interval(q)); }
+
+// A linear functional f(q) = n . (q - o) on 3-D points, with an interval copy to filter signs.
 struct Halfspace {
   Q3 n, o;
+  IV3 ni, oi;
+  Halfspace(const Q3& n_, const Q3& o_) : n(n_), o(o_) { set_intervals(); }
+  void set_intervals() {
+    for (int m = 0; m < 3; ++m) {
+      ni[m] = iv(n[m]);
+      oi[m] = iv(o[m]);
+    }
+  }
+  void flip() {
+    n = {-n[0], -n[1], -n[2]};
+    set_intervals();
+  }
   Q eval(const Q3& q) const { return dotq(n, sub(q, o)); }
+  // f(q) on double input points, as an interval that certainly contains the exact value.
+  IV eval(const Vec3& q) const {
+    return ni[0] * (IV(q[0]) - oi[0]) + ni[1] * (IV(q[1]) - oi[1]) + ni[2] * (IV(q[2]) - oi[2]);
+  }
 };
 
-// Clips a convex 3-D polygon by f >= 0 (Sutherland-Hodgman, exact).
+// Upper bound of f over an axis-aligned box (f is linear and separable): certified.
+double upper_bound_on_box(const Halfspace& h, const CGAL::Bbox_3& b) {
+  IV sum(0);
+  for (int m = 0; m < 3; ++m) {
+    IV lo = h.ni[m] * (IV(b.min(m)) - h.oi[m]), hi = h.ni[m] * (IV(b.max(m)) - h.oi[m]);
+    sum += IV(std::max(lo.sup(), hi.sup()));
+  }
+  return sum.sup();
+}
+
+// AABB-tree traversal that lists the primitives in nodes meeting a convex polytope (given by
+// half-spaces f >= 0) and a bounding box: nodes certainly outside one half-space are pruned.
+struct PolytopeQuery {};
+template <class PrimitiveT, class TriItT>
+struct PolytopeTraversal {
+  const std::vector<const Halfspace*>& planes;
+  CGAL::Bbox_3 bbox;
+  TriItT begin;
+  std::vector<std::size_t>& out;
+  bool go_further() const { return true; }
+  void intersection(const PolytopeQuery&, const PrimitiveT& p) {
+    if (!CGAL::do_overlap(bbox, p.datum().bbox())) return;
+    for (const Halfspace* h : planes)
+      if (upper_bound_on_box(*h, p.datum().bbox()) < 0) return;
+    out.push_back(std::size_t(p.id() - begin));
+  }
+  template <class Node>
+  bool do_intersect(const PolytopeQuery&, const Node& node) const {
+    if (!CGAL::do_overlap(bbox, node.bbox())) return false;
+    for (const Halfspace* h : planes)
+      if (upper_bound_on_box(*h, node.bbox()) < 0) return false;
+    return true;
+  }
+};
+
+IV3 iv3(const Q3& q) { return {iv(q[0]), iv(q[1]), iv(q[2])}; }
+IV eval_iv(const Halfspace& h, const IV3& q) {
+  return h.ni[0] * (q[0] - h.oi[0]) + h.ni[1] * (q[1] - h.oi[1]) + h.ni[2] * (q[2] - h.oi[2]);
+}
+
+// Clips a convex 3-D polygon by f >= 0 (Sutherland-Hodgman, exact). An interval filter first
+// settles the common cases where every vertex is certainly inside or certainly outside.
 std::vector<Q3> clip3(const std::vector<Q3>& poly, const Halfspace& h) {
   std::vector<Q3> out;
   const std::size_t n = poly.size();
   if (n == 0) return out;
+  bool all_in = true, all_out = true;
+  for (const auto& p : poly) {
+    IV f = eval_iv(h, iv3(p));
+    all_in = all_in && f.inf() >= 0;
+    all_out = all_out && f.sup() < 0;
+  }
+  if (all_in) return poly;
+  if (all_out) return out;
   std::vector<Q> f(n);
   for (std::size_t i = 0; i < n; ++i) f[i] = h.eval(poly[i]);
   for (std::size_t i = 0; i < n; ++i) {
@@ -115,6 +186,22 @@ Q ring_area2(const QRing& r) {
   return s;
 }
 
+// Whether the convex ccw ring `c` contains every point of `pts` (closed), exactly; intervals
+// decide the clear cases.
+bool contains_all(const QRing& c, const QRing& pts) {
+  for (const auto& p : pts) {
+    for (std::size_t e = 0; e < c.size(); ++e) {
+      const QP2& a = c[e];
+      const QP2& b = c[(e + 1) % c.size()];
+      IV o = (iv(b[0]) - iv(a[0])) * (iv(p[1]) - iv(a[1])) - (iv(b[1]) - iv(a[1])) * (iv(p[0]) - iv(a[0]));
+      if (o.inf() >= 0) continue;
+      if (o.sup() < 0) return false;
+      if (cross2(a, b, p) < 0) return false;
+    }
+  }
+  return true;
+}
+
 Polygon2 to_cgal(const QRing& r) {
   Polygon2 p;
   for (auto& v : r) p.push_back(EK::Point_2(EK::FT(v[0]), EK::FT(v[1])));
@@ -134,7 +221,13 @@ struct Receiver {
   PlaneFrame<Q> frame;
   QRing ring;             // ccw, in projection coordinates
   std::vector<Q3> ring3;  // the same, lifted to 3-D
-  Q3 centroid;
+  // A convex cover of the ring with small rationals (the triangle itself when the box did not
+  // cut it, else the box's rectangle in this frame clipped to the triangle's bounding box): the
+  // shadow pyramid is built on it, which keeps the exact numbers short. Shadows are later cut
+  // to the ring by the exact Boolean difference, so the result does not depend on the cover.
+  QRing cover;  // ccw, projection coordinates
+  std::vector<Q3> cover3;
+  Q3 cover_centroid;
 };
 
 // The visible part of a receiver from one viewpoint: all of it, none of it, or a polygon set.
@@ -231,8 +324,12 @@ struct ExactReference::Impl {
 
   // The part of receiver r visible from viewpoint v (exact polygon splitting). `any_shadow` is
   // set when some occluder casts a shadow of positive area on the receiver.
-  Visible visible_part(const Receiver& r, const Q3& v, bool& any_shadow) const {
+  Visible visible_part(const Receiver& r, const Vec3& vd, bool& any_shadow) const {
     Visible vis;
+    const Q3 v = q3(vd);
+    const IK::Point_3 vk(vd[0], vd[1], vd[2]);
+    const IK::Triangle_3& RT0 = tris[r.t];
+    const CGAL::Orientation vside = CGAL::orientation(RT0[0], RT0[1], RT0[2], vk);
     const Q sv = r.frame.side(v);
     if (sv == 0) {  // the viewpoint is in the receiver's plane: seen edge-on, nothing visible
       vis.kind = Visible::None;
@@ -241,50 +338,71 @@ struct ExactReference::Impl {
     const int sside = sgn(sv);
     // Pyramid conv(v, R): the receiver plane (v's side) and one plane through v per edge.
     std::vector<Halfspace> planes;
-    const std::size_t n = r.ring3.size();
+    const std::size_t n = r.cover3.size();
     for (std::size_t e = 0; e < n; ++e) {
-      Halfspace h{crossq(sub(r.ring3[e], v), sub(r.ring3[(e + 1) % n], v)), v};
-      if (h.eval(r.centroid) < 0) h.n = {-h.n[0], -h.n[1], -h.n[2]};
+      Halfspace h(crossq(sub(r.cover3[e], v), sub(r.cover3[(e + 1) % n], v)), v);
+      if (h.eval(r.cover_centroid) < 0) h.flip();
       planes.push_back(h);
     }
-    Halfspace base{sside > 0 ? r.frame.N : Q3{-r.frame.N[0], -r.frame.N[1], -r.frame.N[2]}, r.frame.A};
+    Halfspace base(sside > 0 ? r.frame.N : Q3{-r.frame.N[0], -r.frame.N[1], -r.frame.N[2]}, r.frame.A);
     // Conservative candidates: triangles whose boxes meet the pyramid's bounding box.
     double lo[3], hi[3];
     for (int m = 0; m < 3; ++m) {
       lo[m] = down(v[m]);
       hi[m] = up(v[m]);
-      for (const auto& p : r.ring3) {
+      for (const auto& p : r.cover3) {
         lo[m] = std::min(lo[m], down(p[m]));
         hi[m] = std::max(hi[m], up(p[m]));
       }
     }
     std::vector<QRing> shadows;
-    for (std::size_t o : in_bbox(CGAL::Bbox_3(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]))) {
+    std::vector<const Halfspace*> all_planes = {&base};
+    for (const auto& h : planes) all_planes.push_back(&h);
+    std::vector<std::size_t> cands;
+    PolytopeTraversal<Primitive, TriIt> trav{all_planes, CGAL::Bbox_3(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]),
+                                             tris.begin(), cands};
+    tree.traversal(PolytopeQuery{}, trav);
+    std::sort(cands.begin(), cands.end());
+    for (std::size_t o : cands) {
       if (o == r.t) continue;
-      QTri ot = qtri(o);
-      Q3 on = crossq(sub(ot[1], ot[0]), sub(ot[2], ot[0]));
-      if (on[0] == 0 && on[1] == 0 && on[2] == 0) continue;  // degenerate: no area, blocks nothing
-      if (dotq(on, sub(v, ot[0])) == 0) continue;           // plane through v: meets (v, p) only at v
-      Q b0 = base.eval(ot[0]), b1 = base.eval(ot[1]), b2 = base.eval(ot[2]);
-      if (b0 == 0 && b1 == 0 && b2 == 0) continue;  // coplanar with the receiver: never blocks
-      if (b0 < 0 && b1 < 0 && b2 < 0) continue;     // entirely behind the receiver plane
+      // Cheap certified rejections first (interval filter; anything undecided goes on to the
+      // exact code below): entirely behind the receiver plane, or entirely outside one side
+      // plane of the pyramid.
+      const Triangle& od = scene.triangles[o];
+      auto certainly_negative = [&](const Halfspace& h) {
+        return h.eval(od[0]).sup() < 0 && h.eval(od[1]).sup() < 0 && h.eval(od[2]).sup() < 0;
+      };
+      if (certainly_negative(base)) continue;
       bool out = false;
       for (const auto& h : planes)
-        if (h.eval(ot[0]) < 0 && h.eval(ot[1]) < 0 && h.eval(ot[2]) < 0) {
+        if (certainly_negative(h)) {
           out = true;
           break;
         }
       if (out) continue;
+      // Exact orientation predicates on the double inputs (CGAL, filtered): degenerate
+      // occluders, occluders whose plane contains v, and occluders coplanar with the receiver
+      // never block.
+      const IK::Triangle_3& OT = tris[o];
+      const IK::Triangle_3& RT = tris[r.t];
+      if (CGAL::collinear(OT[0], OT[1], OT[2])) continue;                    // no area
+      if (CGAL::orientation(OT[0], OT[1], OT[2], vk) == CGAL::COPLANAR) continue;  // meets (v, p) only at v
+      const auto o0 = CGAL::orientation(RT[0], RT[1], RT[2], OT[0]), o1 = CGAL::orientation(RT[0], RT[1], RT[2], OT[1]),
+                 o2 = CGAL::orientation(RT[0], RT[1], RT[2], OT[2]);
+      if (o0 == CGAL::COPLANAR && o1 == CGAL::COPLANAR && o2 == CGAL::COPLANAR) continue;  // coplanar with the receiver
+      if (o0 == -vside && o1 == -vside && o2 == -vside) continue;  // entirely behind the receiver plane
+      QTri ot = qtri(o);
       std::vector<Q3> poly = {ot[0], ot[1], ot[2]};
       poly = clip3(poly, base);
+      if (poly.size() < 3) continue;
+      // Central projection from v onto the receiver plane: p = v + (q - v) s(v) / (s(v) - s(q)).
+      // Inside the pyramid over the cover, s(q) lies between 0 and s(v) and equals s(v) only at
+      // v, which is not on the occluder (its plane does not contain v): the division is safe.
       for (const auto& h : planes) {
         if (poly.size() < 3) break;
         poly = clip3(poly, h);
       }
       if (poly.size() < 3) continue;
-      // Central projection from v onto the receiver plane: p = v + (q - v) s(v) / (s(v) - s(q)).
-      // Inside the pyramid s(q) lies between 0 and s(v) and equals s(v) only at v, which is not
-      // on the occluder (its plane does not contain v), so the division is safe.
       QRing sh;
       for (const auto& q : poly) {
         Q sq = r.frame.side(q);
@@ -297,6 +415,12 @@ struct ExactReference::Impl {
       Q a2 = ring_area2(sh);
       if (a2 == 0) continue;
       if (a2 < 0) std::reverse(sh.begin(), sh.end());
+      // A convex shadow that contains every receiver vertex hides the whole receiver.
+      if (contains_all(sh, r.ring)) {
+        any_shadow = true;
+        vis.kind = Visible::None;
+        return vis;
+      }
       shadows.push_back(std::move(sh));
     }
     if (shadows.empty()) return vis;  // All
@@ -320,21 +444,34 @@ struct ExactReference::Impl {
       r.t = t;
       QTri tr = qtri(t);
       if (!r.frame.init(tr)) continue;  // degenerate triangle: zero area
-      QRing ring = r.frame.ccw_ring(tr);
+      const QRing tri_ring = r.frame.ccw_ring(tr);
+      QRing ring = tri_ring;
       for (const auto& hp : r.frame.box_halfplanes(lo, hi)) {
         ring = clip_halfplane(ring, hp);
         if (ring.size() < 3) break;
       }
       ring = simplify_ring(ring);
       if (ring.empty() || ring_area2(ring) == 0) continue;
-      r.ring = ring;
-      r.centroid = {0, 0, 0};
-      for (const auto& p : ring) {
-        Q3 P = r.frame.lift(p);
-        for (int m = 0; m < 3; ++m) r.centroid[m] += P[m];
-        r.ring3.push_back(P);
+      QRing cover;
+      if (ring == tri_ring) {
+        cover = tri_ring;
+      } else {
+        Q a0 = std::max(lo[r.frame.i], std::min({tri_ring[0][0], tri_ring[1][0], tri_ring[2][0]}));
+        Q a1 = std::min(hi[r.frame.i], std::max({tri_ring[0][0], tri_ring[1][0], tri_ring[2][0]}));
+        Q b0 = std::max(lo[r.frame.j], std::min({tri_ring[0][1], tri_ring[1][1], tri_ring[2][1]}));
+        Q b1 = std::min(hi[r.frame.j], std::max({tri_ring[0][1], tri_ring[1][1], tri_ring[2][1]}));
+        cover = {{a0, b0}, {a1, b0}, {a1, b1}, {a0, b1}};
       }
-      for (int m = 0; m < 3; ++m) r.centroid[m] /= Q(long(ring.size()));
+      r.cover = cover;
+      r.cover_centroid = {0, 0, 0};
+      for (const auto& p : cover) {
+        Q3 P = r.frame.lift(p);
+        for (int m = 0; m < 3; ++m) r.cover_centroid[m] += P[m];
+        r.cover3.push_back(P);
+      }
+      for (int m = 0; m < 3; ++m) r.cover_centroid[m] /= Q(long(cover.size()));
+      r.ring = ring;
+      for (const auto& p : ring) r.ring3.push_back(r.frame.lift(p));
       rs.push_back(std::move(r));
     }
     return rs;
@@ -429,12 +566,20 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
   if (!yd) {
     res.skipped.push_back("observer: no observer given");
   } else {
-    const Q3 y = q3(*yd);
+    const Vec3 y = *yd;
     res.observer.emplace();
+    // Receivers are independent: their visible parts are computed in parallel (CGAL's lazy
+    // exact numbers are thread-safe in 5.5), then integrated in receiver order. Exact sums do
+    // not depend on the order anyway.
     std::vector<Visible> vy(rs.size());
-    bool any_y = false;
+    std::vector<char> shadowed(rs.size(), 0);
+    tbb::parallel_for(std::size_t(0), rs.size(), [&](std::size_t i) {
+      bool any = false;
+      vy[i] = impl_->visible_part(rs[i], y, any);
+      shadowed[i] = any;
+    });
+    const bool any_y = std::find(shadowed.begin(), shadowed.end(), 1) != shadowed.end();
     for (std::size_t i = 0; i < rs.size(); ++i) {
-      vy[i] = impl_->visible_part(rs[i], y, any_y);
       if (vy[i].kind == Visible::All)
         impl_->integrate(rs[i].frame, {rs[i].ring}, x, invh, rs[i].t, opt.keep_pieces, *res.observer);
       else if (vy[i].kind == Visible::Some)
@@ -445,25 +590,34 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
     else if (!opt.ancestors) res.skipped.push_back("ancestors: not asked for");
     else {
       for (std::size_t j = 0; j < ancestors.size(); ++j) {
-        const Q3 a = q3(ancestors[j]);
+        const Vec3& a = ancestors[j];
         Domain d;
-        bool any_a = false;
-        for (std::size_t i = 0; i < rs.size(); ++i) {
-          if (vy[i].kind == Visible::None) continue;
-          Visible va = impl_->visible_part(rs[i], a, any_a);
-          if (va.kind == Visible::None) continue;
-          if (va.kind == Visible::All) {
-            if (vy[i].kind == Visible::All)
-              impl_->integrate(rs[i].frame, {rs[i].ring}, x, invh, rs[i].t, opt.keep_pieces, d);
-            else
-              impl_->integrate_set(rs[i], vy[i].set, x, invh, opt.keep_pieces, d);
-          } else {
-            PolySet s = va.set;
-            if (vy[i].kind == Visible::Some) s.intersection(vy[i].set);
-            impl_->integrate_set(rs[i], s, x, invh, opt.keep_pieces, d);
+        // V(y, x, a) on each receiver: D(y) on it, intersected with what a sees of it.
+        std::vector<Visible> va(rs.size());
+        std::fill(shadowed.begin(), shadowed.end(), 0);
+        tbb::parallel_for(std::size_t(0), rs.size(), [&](std::size_t i) {
+          if (vy[i].kind == Visible::None) {
+            va[i].kind = Visible::None;
+            return;
           }
+          bool any = false;
+          va[i] = impl_->visible_part(rs[i], a, any);
+          shadowed[i] = any;
+          if (va[i].kind == Visible::All) {
+            va[i] = vy[i];
+          } else if (va[i].kind == Visible::Some && vy[i].kind == Visible::Some) {
+            va[i].set.intersection(vy[i].set);
+            if (va[i].set.is_empty()) va[i].kind = Visible::None;
+          }
+        });
+        for (std::size_t i = 0; i < rs.size(); ++i) {
+          if (va[i].kind == Visible::All)
+            impl_->integrate(rs[i].frame, {rs[i].ring}, x, invh, rs[i].t, opt.keep_pieces, d);
+          else if (va[i].kind == Visible::Some)
+            impl_->integrate_set(rs[i], va[i].set, x, invh, opt.keep_pieces, d);
         }
-        if (!any_a) res.skipped.push_back("ancestor_visibility[" + std::to_string(j) + "]: no occluder meets the pyramid of any receiver");
+        if (std::find(shadowed.begin(), shadowed.end(), 1) == shadowed.end())
+          res.skipped.push_back("ancestor_visibility[" + std::to_string(j) + "]: no occluder meets the pyramid of any receiver");
         res.ancestors.push_back(std::move(d));
       }
     }
