@@ -28,6 +28,7 @@ add_library(vkd_core STATIC
   src/vkd/json_out.cpp
   src/vkd/atomic_file.cpp
   src/vkd/closed_form.cpp
+  src/vkd/photon_map.cpp
 )
 target_include_directories(vkd_core PUBLIC src)
 target_link_libraries(vkd_core PUBLIC nlohmann_json::nlohmann_json ${GMPXX_LIB} ${MPFR_LIB} ${GMP_LIB}
@@ -42,14 +43,21 @@ target_include_directories(vkd_reference PUBLIC reference)
 target_link_libraries(vkd_reference PUBLIC vkd_core PRIVATE CGAL::CGAL TBB::tbb)
 target_compile_definitions(vkd_reference PRIVATE CGAL_USE_GMPXX=1)
 
+# --- density estimation (exact visibility; factors from a Normalizer) ------------------------
+add_library(vkd_estimate STATIC
+  src/estimate/density_estimate.cpp
+)
+target_link_libraries(vkd_estimate PUBLIC vkd_reference vkd_core)
+
 # --- command-line tool ---------------------------------------------------------------------
 add_executable(vkd
   tools/vkd/main.cpp
   tools/vkd/cmd_factor.cpp
+  tools/vkd/cmd_estimate.cpp
   # --- further subcommands: one line each
 )
 target_include_directories(vkd PRIVATE tools/vkd)
-target_link_libraries(vkd PRIVATE vkd_reference vkd_core CLI11::CLI11)
+target_link_libraries(vkd PRIVATE vkd_estimate vkd_reference vkd_core CLI11::CLI11)
 set_target_properties(vkd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # --- tests ---------------------------------------------------------------------------------
@@ -60,8 +68,9 @@ add_executable(vkd_tests
   tests/src/exact_number_test.cpp
   tests/reference/exact_factor_test.cpp
   tests/reference/visibility_test.cpp
+  tests/estimate/density_estimate_test.cpp
 )
-target_link_libraries(vkd_tests PRIVATE vkd_reference vkd_core Catch2::Catch2WithMain)
+target_link_libraries(vkd_tests PRIVATE vkd_estimate vkd_reference vkd_core Catch2::Catch2WithMain)
 target_compile_definitions(vkd_tests PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                               VKD_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
 include(Catch)

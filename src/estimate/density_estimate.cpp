@@ -1,0 +1,160 @@
+#include "estimate/density_estimate.h"
+
+#include <gmpxx.h>
+
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include "vkd/error.h"
+
+namespace vkd {
+
+std::vector<Stage> parse_stages(const std::string& list) {
+  std::vector<Stage> out;
+  std::size_t s = 0;
+  while (s <= list.size()) {
+    std::size_t c = list.find(',', s);
+    std::string name = list.substr(s, c == std::string::npos ? std::string::npos : c - s);
+    bool found = false;
+    for (std::size_t i = 0; i < kStageNames.size(); ++i)
+      if (name == kStageNames[i]) {
+        out.push_back(Stage(i));
+        found = true;
+      }
+    if (!found) throw InputError("unknown stage '" + name + "' (none, VO, VONO, VONOVA, VONOVANA)");
+    if (c == std::string::npos) break;
+    s = c + 1;
+  }
+  return out;
+}
+
+Factors ExactNormalizer::factors(const KernelBox& k, const Vec3& x, std::size_t tri, const std::optional<Vec3>& y,
+                                 bool need_observer, const std::vector<Vec3>& ancestors) const {
+  Factors f;
+  f.tangent = ref_.tangent_factor(k, x, tri).to_double();
+  if (need_observer && y) {
+    ExactQueryResult r = ref_.query(k, x, y, ancestors, {});
+    f.observer = r.observer->factor.to_double();
+    for (const auto& d : r.ancestors) f.ancestors.push_back(d.factor.to_double());
+    f.ancestors_stderr.assign(f.ancestors.size(), 0.0);
+  }
+  return f;
+}
+
+DensityEstimator::DensityEstimator(const ExactReference& ref, const Normalizer& norm, const KernelBox& k,
+                                   const std::optional<Vec3>& y, const PhotonMap& photons)
+    : ref_(ref), norm_(norm), k_(k), y_(y), map_(photons) {}
+
+PointEstimate DensityEstimator::estimate(const Vec3& x, const std::vector<Stage>& stages) const {
+  auto t0 = std::chrono::steady_clock::now();
+  PointEstimate pe;
+  std::vector<std::size_t> on = ref_.triangles_containing(x);
+  if (on.empty()) throw InputError("x = (" + std::to_string(x[0]) + ", " + std::to_string(x[1]) + ", " +
+                                   std::to_string(x[2]) + ") lies on no scene triangle");
+  pe.triangle = on.front();
+  bool want[5] = {false, false, false, false, false};
+  for (Stage s : stages) want[int(s)] = true;
+  const bool need_y = want[1] || want[2] || want[3] || want[4];
+  if (need_y && !y_) throw InputError("stages other than none need an observer (\"observer\": [x, y, z])");
+  const bool need_observer_factor = want[2] || want[3] || want[4];
+
+  // Photons in the closed box, decided exactly: |p - x| <= h on every axis.
+  Vec3 lo, hi;
+  for (int m = 0; m < 3; ++m) {
+    lo[m] = std::nextafter(x[m] - k_.h[m], -HUGE_VAL);
+    hi[m] = std::nextafter(x[m] + k_.h[m], HUGE_VAL);
+  }
+  struct Used {
+    std::size_t i;
+    mpq_class w;  // K_i P_i, exactly
+    bool vo = false, va = false;
+  };
+  std::vector<Used> used;
+  for (std::size_t i : map_.in_box(lo, hi)) {
+    const Photon& p = map_.photons()[i];
+    mpq_class K(27, 64);
+    bool inside = true;
+    for (int m = 0; m < 3 && inside; ++m) {
+      mpq_class u = (mpq_class(p.p[m]) - mpq_class(x[m])) / mpq_class(k_.h[m]);
+      if (u < -1 || u > 1) inside = false;
+      K *= 1 - u * u;
+    }
+    if (!inside) continue;
+    used.push_back({i, K * mpq_class(p.power)});
+  }
+  // Visibility, only where a stage needs it.
+  std::vector<Vec3> ancestors;
+  std::map<Vec3, std::size_t> ancestor_index;
+  for (auto& u : used) {
+    const Photon& p = map_.photons()[u.i];
+    if (need_y) u.vo = ref_.visible(*y_, p.p, {p.tri});
+    if ((want[3] || want[4]) && u.vo) {
+      u.va = ref_.visible(p.ancestor, x, {pe.triangle});
+      if (u.va && want[4] && !ancestor_index.count(p.ancestor)) {
+        ancestor_index[p.ancestor] = ancestors.size();
+        ancestors.push_back(p.ancestor);
+      }
+    }
+  }
+  Factors f = norm_.factors(k_, x, pe.triangle, y_, need_observer_factor, want[4] ? ancestors : std::vector<Vec3>{});
+  pe.F_t = f.tangent;
+  pe.F_observer = f.observer;
+
+  auto sum_of = [&](auto pred, std::size_t& n) {
+    mpq_class s = 0;
+    n = 0;
+    for (const auto& u : used)
+      if (pred(u)) {
+        s += u.w;
+        ++n;
+      }
+    return s;
+  };
+  // E = S / F, with the delta-method standard error S se(F) / F^2. Zero factor: zero estimate.
+  auto divide = [](const mpq_class& S, double F, double seF, StageEstimate& st) {
+    st.factor = F;
+    if (F > 0) {
+      st.E = S.get_d() / F;
+      st.E_stderr = std::fabs(S.get_d()) * seF / (F * F);
+    }
+  };
+  pe.stages.resize(5);
+  for (Stage s : stages) {
+    StageEstimate st;
+    std::size_t n = 0;
+    switch (s) {
+      case Stage::None: divide(sum_of([](const Used&) { return true; }, n), f.tangent, f.tangent_stderr, st); break;
+      case Stage::VO: divide(sum_of([](const Used& u) { return u.vo; }, n), f.tangent, f.tangent_stderr, st); break;
+      case Stage::VONO: divide(sum_of([](const Used& u) { return u.vo; }, n), f.observer, f.observer_stderr, st); break;
+      case Stage::VONOVA:
+        divide(sum_of([](const Used& u) { return u.vo && u.va; }, n), f.observer, f.observer_stderr, st);
+        break;
+      case Stage::VONOVANA: {
+        std::vector<mpq_class> S(ancestors.size(), 0);
+        for (const auto& u : used)
+          if (u.vo && u.va) {
+            S[ancestor_index.at(map_.photons()[u.i].ancestor)] += u.w;
+            ++n;
+          }
+        double var = 0;
+        for (std::size_t j = 0; j < ancestors.size(); ++j) {
+          if (!(f.ancestors[j] > 0)) continue;
+          double Sj = S[j].get_d();
+          st.E += Sj / f.ancestors[j];
+          double se = std::fabs(Sj) * f.ancestors_stderr[j] / (f.ancestors[j] * f.ancestors[j]);
+          var += se * se;
+        }
+        st.E_stderr = std::sqrt(var);
+        st.distinct_ancestors = ancestors.size();
+        break;
+      }
+    }
+    st.photons_used = n;
+    pe.stages[std::size_t(s)] = st;
+  }
+  pe.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return pe;
+}
+
+}  // namespace vkd

@@ -1,0 +1,74 @@
+// density_estimate.h: the paper's density estimate (Eq. 7) at a surface point, stage by stage.
+//
+// Irradiance at x (watts per unit area) from the photons i with p_i in B(x), K_i = K(H^-1(p_i-x)):
+//   none      sum K_i P_i / F_t                       (F_t: tangent plane of x's triangle in B(x))
+//   VO        same over photons visible from y        / F_t
+//   VONO      same                                    / F(D(y, x))
+//   VONOVA    photons visible from y whose ancestor sees x,  / F(D(y, x))
+//   VONOVANA  same photons, each / F(V(y, x, a_i))    (one factor per distinct ancestor)
+// Visibility is exact and point-to-point (ExactReference::visible); the segment (y, p_i) does not
+// see the photon's own triangle, the segment (a_i, x) does not see x's triangle. A photon whose
+// factor is zero contributes zero. This one estimator serves `vkd estimate` and `vkd render`.
+#pragma once
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "estimate/normalizer.h"
+#include "vkd/exact_domains.h"
+#include "vkd/photon_map.h"
+#include "vkd/error.h"
+
+namespace vkd {
+
+enum class Stage { None = 0, VO, VONO, VONOVA, VONOVANA };
+constexpr std::array<const char*, 5> kStageNames = {"none", "VO", "VONO", "VONOVA", "VONOVANA"};
+/// Parses "none,VO,..." (throws InputError on an unknown name).
+std::vector<Stage> parse_stages(const std::string& list);
+
+struct StageEstimate {
+  double E = 0;         ///< irradiance estimate, W per unit area
+  double E_stderr = 0;  ///< propagated from the factors' standard errors (0 for exact factors)
+  std::size_t photons_used = 0;
+  double factor = 0;    ///< the factor that divides the sum (F_t or F(D)); unused for VONOVANA
+  std::size_t distinct_ancestors = 0;  ///< VONOVANA: factors computed, one per distinct ancestor
+};
+
+struct PointEstimate {
+  std::size_t triangle = 0;  ///< the scene triangle x lies on (the lowest index if several)
+  double F_t = 0, F_observer = 0;
+  std::vector<std::optional<StageEstimate>> stages;  ///< indexed by Stage; empty where not asked
+  double time_s = 0;
+};
+
+class DensityEstimator {
+ public:
+  /// `ref` decides visibility and finds x's triangle; `norm` gives the factors; `y` the observer
+  /// (needed for every stage but none).
+  DensityEstimator(const ExactReference& ref, const Normalizer& norm, const KernelBox& k,
+                   const std::optional<Vec3>& y, const PhotonMap& photons);
+  /// Throws InputError when x lies on no scene triangle, or a stage needs an absent observer.
+  PointEstimate estimate(const Vec3& x, const std::vector<Stage>& stages) const;
+
+ private:
+  const ExactReference& ref_;
+  const Normalizer& norm_;
+  KernelBox k_;
+  std::optional<Vec3> y_;
+  const PhotonMap& map_;
+};
+
+/// Normalization by the exact reference (factors correctly rounded to double; zero stderr).
+class ExactNormalizer : public Normalizer {
+ public:
+  explicit ExactNormalizer(const ExactReference& ref) : ref_(ref) {}
+  Factors factors(const KernelBox& k, const Vec3& x, std::size_t tri, const std::optional<Vec3>& y,
+                  bool need_observer, const std::vector<Vec3>& ancestors) const override;
+  const char* name() const override { return "exact"; }
+
+ private:
+  const ExactReference& ref_;
+};
+
+}  // namespace vkd

@@ -1,0 +1,29 @@
+// normalizer.h: where density estimation gets its normalization factors from.
+#pragma once
+#include <optional>
+#include <vector>
+
+#include "vkd/geometry.h"
+#include "vkd/kernel.h"
+
+namespace vkd {
+
+/// Factors for one estimation point x (box B(x) of half-widths h), with standard errors (zero for
+/// exact normalizers). Units: area (scene units squared).
+struct Factors {
+  double tangent = 0, tangent_stderr = 0;    ///< F_t: the plane of x's triangle clipped to B(x)
+  double observer = 0, observer_stderr = 0;  ///< F(D(y, x))
+  std::vector<double> ancestors, ancestors_stderr;  ///< F(V(y, x, a_j)), one per requested ancestor
+};
+
+/// A source of normalization factors: the exact reference, or a Monte Carlo estimator.
+class Normalizer {
+ public:
+  virtual ~Normalizer() = default;
+  /// The factors at x on scene triangle `tri` seen from y; `need_observer` false skips D(y, x).
+  virtual Factors factors(const KernelBox& k, const Vec3& x, std::size_t tri, const std::optional<Vec3>& y,
+                          bool need_observer, const std::vector<Vec3>& ancestors) const = 0;
+  virtual const char* name() const = 0;
+};
+
+}  // namespace vkd

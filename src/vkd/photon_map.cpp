@@ -1,0 +1,189 @@
+#include "vkd/photon_map.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <charconv>
+#include <fstream>
+#include <sstream>
+
+#include "vkd/error.h"
+
+namespace vkd {
+
+namespace {
+
+bool parse_double(const std::string& tok, double& v) {
+  const char* b = tok.data();
+  const char* e = b + tok.size();
+  while (b != e && (*b == ' ' || *b == '\t')) ++b;
+  while (e != b && (e[-1] == ' ' || e[-1] == '\t' || e[-1] == '\r')) --e;
+  if (b != e && *b == '+') ++b;
+  auto r = std::from_chars(b, e, v);
+  return b != e && r.ec == std::errc() && r.ptr == e && std::isfinite(v);
+}
+
+bool parse_index(const std::string& tok, std::size_t& v) {
+  const char* b = tok.data();
+  const char* e = b + tok.size();
+  while (b != e && (*b == ' ' || *b == '\t')) ++b;
+  while (e != b && (e[-1] == ' ' || e[-1] == '\t' || e[-1] == '\r')) --e;
+  auto r = std::from_chars(b, e, v);
+  return b != e && r.ec == std::errc() && r.ptr == e;
+}
+
+std::vector<Photon> load_csv(const std::string& path, std::size_t ntri) {
+  std::ifstream in(path);
+  if (!in) throw input_error(path, 0, "cannot open photon file");
+  std::string line;
+  long lineno = 1;
+  if (!std::getline(in, line)) throw input_error(path, 1, "empty photon file (header px,py,pz,ax,ay,az,power,tri)");
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  std::string header;
+  for (char c : line)
+    if (c != ' ') header += c;
+  if (header != "px,py,pz,ax,ay,az,power,tri")
+    throw input_error(path, 1, "header must be px,py,pz,ax,ay,az,power,tri");
+  std::vector<Photon> out;
+  std::vector<std::string> f;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    f.clear();
+    std::size_t s = 0;
+    while (true) {
+      std::size_t c = line.find(',', s);
+      f.push_back(line.substr(s, c == std::string::npos ? std::string::npos : c - s));
+      if (c == std::string::npos) break;
+      s = c + 1;
+    }
+    if (f.size() != 8) throw input_error(path, lineno, "expected 8 fields, got " + std::to_string(f.size()));
+    Photon p;
+    double v[7];
+    for (int k = 0; k < 7; ++k)
+      if (!parse_double(f[k], v[k])) throw input_error(path, lineno, "malformed or non-finite number '" + f[k] + "'");
+    p.p = {v[0], v[1], v[2]};
+    p.ancestor = {v[3], v[4], v[5]};
+    p.power = v[6];
+    if (!parse_index(f[7], p.tri)) throw input_error(path, lineno, "malformed triangle index '" + f[7] + "'");
+    if (p.tri >= ntri)
+      throw input_error(path, lineno, "triangle index " + std::to_string(p.tri) + " out of range (" + std::to_string(ntri) + " triangles)");
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::vector<Photon> load_json(const std::string& path, std::size_t ntri) {
+  std::ifstream in(path);
+  if (!in) throw input_error(path, 0, "cannot open photon file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(ss.str());
+  } catch (const nlohmann::json::exception& e) {
+    throw input_error(path, 0, std::string("malformed JSON: ") + e.what());
+  }
+  if (!j.is_object() || !j.contains("photons") || !j["photons"].is_array())
+    throw input_error(path, 0, "expected {\"photons\": [...]}");
+  std::vector<Photon> out;
+  const auto& a = j["photons"];
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const std::string w = "photons[" + std::to_string(i) + "]";
+    const auto& o = a[i];
+    auto num = [&](const nlohmann::json& v, const std::string& what) {
+      if (!v.is_number()) throw input_error(path, 0, w + "." + what + ": expected a number");
+      double d = v.get<double>();
+      if (!std::isfinite(d)) throw input_error(path, 0, w + "." + what + ": not finite");
+      return d;
+    };
+    auto pt = [&](const char* key) {
+      if (!o.contains(key) || !o[key].is_array() || o[key].size() != 3)
+        throw input_error(path, 0, w + "." + key + ": expected [x, y, z]");
+      return Vec3{num(o[key][0], key), num(o[key][1], key), num(o[key][2], key)};
+    };
+    if (!o.is_object()) throw input_error(path, 0, w + ": expected an object");
+    Photon p;
+    p.p = pt("p");
+    p.ancestor = pt("ancestor");
+    if (!o.contains("power")) throw input_error(path, 0, w + ".power: missing");
+    p.power = num(o["power"], "power");
+    if (!o.contains("tri") || !o["tri"].is_number_unsigned()) throw input_error(path, 0, w + ".tri: expected an index >= 0");
+    p.tri = o["tri"].get<std::size_t>();
+    if (p.tri >= ntri) throw input_error(path, 0, w + ".tri: out of range (" + std::to_string(ntri) + " triangles)");
+    out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Photon> load_photons(const std::string& path, std::size_t ntri) {
+  auto dot = path.find_last_of('.');
+  std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == "csv") return load_csv(path, ntri);
+  if (ext == "json") return load_json(path, ntri);
+  throw input_error(path, 0, "photon file must be .csv or .json");
+}
+
+PhotonMap::PhotonMap(std::vector<Photon> photons) : photons_(std::move(photons)) {
+  order_.resize(photons_.size());
+  for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = i;
+  if (!order_.empty()) build(0, order_.size());
+}
+
+int PhotonMap::build(std::size_t begin, std::size_t end) {
+  Node n;
+  n.begin = begin;
+  n.end = end;
+  n.lo = n.hi = photons_[order_[begin]].p;
+  for (std::size_t i = begin; i < end; ++i)
+    for (int m = 0; m < 3; ++m) {
+      n.lo[m] = std::min(n.lo[m], photons_[order_[i]].p[m]);
+      n.hi[m] = std::max(n.hi[m], photons_[order_[i]].p[m]);
+    }
+  int id = int(nodes_.size());
+  nodes_.push_back(n);
+  if (end - begin > 16) {
+    int axis = 0;
+    for (int m = 1; m < 3; ++m)
+      if (n.hi[m] - n.lo[m] > n.hi[axis] - n.lo[axis]) axis = m;
+    std::size_t mid = (begin + end) / 2;
+    std::nth_element(order_.begin() + long(begin), order_.begin() + long(mid), order_.begin() + long(end),
+                     [&](std::size_t a, std::size_t b) { return photons_[a].p[axis] < photons_[b].p[axis]; });
+    int l = build(begin, mid);
+    int r = build(mid, end);
+    nodes_[std::size_t(id)].left = l;
+    nodes_[std::size_t(id)].right = r;
+  }
+  return id;
+}
+
+std::vector<std::size_t> PhotonMap::in_box(const Vec3& lo, const Vec3& hi) const {
+  std::vector<std::size_t> out;
+  if (nodes_.empty()) return out;
+  std::vector<int> stack = {0};
+  while (!stack.empty()) {
+    const Node& n = nodes_[std::size_t(stack.back())];
+    stack.pop_back();
+    bool disjoint = false;
+    for (int m = 0; m < 3; ++m) disjoint = disjoint || n.hi[m] < lo[m] || n.lo[m] > hi[m];
+    if (disjoint) continue;
+    if (n.left < 0) {
+      for (std::size_t i = n.begin; i < n.end; ++i) {
+        const Vec3& p = photons_[order_[i]].p;
+        if (p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1] && p[2] >= lo[2] && p[2] <= hi[2])
+          out.push_back(order_[i]);
+      }
+    } else {
+      stack.push_back(n.left);
+      stack.push_back(n.right);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace vkd

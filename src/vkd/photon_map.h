@@ -1,0 +1,45 @@
+// photon_map.h: photons and a static kd-tree over their positions that answers box queries.
+#pragma once
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "vkd/geometry.h"
+
+namespace vkd {
+
+/// A stored photon: position p (scene units), ancestor (the previous vertex of its light path),
+/// power (watts) and the index of the scene triangle it lies on (0-based, after fan triangulation).
+struct Photon {
+  Vec3 p{}, ancestor{};
+  double power = 0;
+  std::size_t tri = 0;
+};
+
+/// Reads photons from CSV (header `px,py,pz,ax,ay,az,power,tri`) or JSON
+/// ({"photons": [{"p": [..], "ancestor": [..], "power": w, "tri": i}, ...]}), by extension
+/// (.csv or .json). Throws InputError naming the file and line of a bad row; `triangles` is the
+/// scene's triangle count, for the range check of `tri`.
+std::vector<Photon> load_photons(const std::string& path, std::size_t triangles);
+
+/// A static kd-tree over photon positions.
+class PhotonMap {
+ public:
+  explicit PhotonMap(std::vector<Photon> photons);
+  /// Indices of the photons with lo <= p <= hi (closed box), in increasing index order.
+  std::vector<std::size_t> in_box(const Vec3& lo, const Vec3& hi) const;
+  const std::vector<Photon>& photons() const { return photons_; }
+
+ private:
+  struct Node {
+    Vec3 lo, hi;            // bounds of the photons below
+    std::size_t begin, end; // range in order_
+    int left = -1, right = -1;
+  };
+  int build(std::size_t begin, std::size_t end);
+  std::vector<Photon> photons_;
+  std::vector<std::size_t> order_;
+  std::vector<Node> nodes_;
+};
+
+}  // namespace vkd

@@ -1,0 +1,81 @@
+// vkd estimate CASE.json --photons FILE: the reference density estimate at each query, per stage.
+#include <memory>
+
+#include "command.h"
+#include "estimate/density_estimate.h"
+#include "vkd/error.h"
+
+namespace vkd::cli {
+
+namespace {
+
+struct EstimateOptions {
+  std::string case_path, photons_path;
+  std::string stages = "none,VO,VONO,VONOVA,VONOVANA";
+  std::string normalize = "exact";
+  std::string out;
+};
+
+int run_estimate(const EstimateOptions& o) {
+  Case c = load_case(o.case_path);
+  print_warnings(c);
+  std::vector<Stage> stages = parse_stages(o.stages);
+  PhotonMap map(load_photons(o.photons_path, c.scene.triangles.size()));
+  ExactReference ref(c.scene);
+  std::unique_ptr<Normalizer> norm;
+  if (o.normalize == "exact")
+    norm = std::make_unique<ExactNormalizer>(ref);
+  // --- further normalizers ---------------------------------------------------------------------
+  else
+    throw InputError("unknown normalization '" + o.normalize + "' (exact)");
+  DensityEstimator est(ref, *norm, c.kernel, c.observer, map);
+  ojson j;
+  j["method"] = "estimate";
+  j["normalize"] = norm->name();
+  j["photons"] = map.photons().size();
+  j["queries"] = ojson::array();
+  for (std::size_t q = 0; q < c.queries.size(); ++q) {
+    PointEstimate pe;
+    try {
+      pe = est.estimate(c.queries[q].x, stages);
+    } catch (const InputError& e) {
+      throw InputError(c.path + ": queries[" + std::to_string(q) + "]: " + e.what());
+    }
+    ojson jq;
+    jq["triangle"] = pe.triangle;
+    jq["F_t"] = number17(pe.F_t);
+    if (pe.stages[2] || pe.stages[3] || pe.stages[4]) jq["F_observer"] = number17(pe.F_observer);
+    ojson js = ojson::object();
+    for (Stage s : stages) {
+      const StageEstimate& st = *pe.stages[std::size_t(s)];
+      ojson e;
+      e["E"] = number17(st.E);
+      if (o.normalize != "exact") e["E_stderr"] = number17(st.E_stderr);
+      e["photons_used"] = st.photons_used;
+      if (s == Stage::None || s == Stage::VO) e["F_t"] = number17(st.factor);
+      if (s == Stage::VONO || s == Stage::VONOVA) e["F_observer"] = number17(st.factor);
+      if (s == Stage::VONOVANA) e["distinct_ancestors"] = st.distinct_ancestors;
+      js[kStageNames[std::size_t(s)]] = e;
+    }
+    jq["stages"] = js;
+    jq["time_s"] = number17(pe.time_s);
+    j["queries"].push_back(jq);
+  }
+  emit_json(j, o.out);
+  return 0;
+}
+
+}  // namespace
+
+Command add_estimate(CLI::App& app) {
+  auto o = std::make_shared<EstimateOptions>();
+  auto* sub = app.add_subcommand("estimate", "reference density estimate of a photon map at the case's queries");
+  sub->add_option("case", o->case_path, "case file (JSON); each query's x lies on a scene triangle")->required();
+  sub->add_option("--photons", o->photons_path, "photons: CSV px,py,pz,ax,ay,az,power,tri or JSON")->required();
+  sub->add_option("--stages", o->stages, "comma-separated: none,VO,VONO,VONOVA,VONOVANA (default all)");
+  sub->add_option("--normalize", o->normalize, "exact (default)");
+  sub->add_option("--out", o->out, "write the JSON to this file (atomically) instead of stdout");
+  return {sub, [o] { return run_estimate(*o); }};
+}
+
+}  // namespace vkd::cli
