@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "vkd/exact_piece.h"
 #include "vkd/plane_frame.h"
 #include "vkd/polygon_integral.h"
 
@@ -143,17 +144,6 @@ struct Visible {
   PolySet set;
 };
 
-// Area element of a frame as a SqrtSum multiplier: |N| / |N_k|. Returns the contributions of the
-// accumulated ring integrals as exact factor and area.
-void add_piece_values(const PlaneFrame<Q>& f, const RingIntegral<Q>& ri, SqrtSum& factor, SqrtSum& area) {
-  Q nk = f.N[f.k] < 0 ? Q(-f.N[f.k]) : f.N[f.k];
-  Q kern = ri.kernel * Q(27, 64) / nk;
-  Q ar = ri.area / nk;
-  const Q v[3] = {f.N[0], f.N[1], f.N[2]};
-  if (kern > 0) factor.add_times_norm(kern, v);
-  if (ar > 0) area.add_times_norm(ar, v);
-}
-
 }  // namespace
 
 struct ExactReference::Impl {
@@ -190,15 +180,8 @@ struct ExactReference::Impl {
   void integrate(const PlaneFrame<Q>& f, const std::vector<QRing>& rings, const Q3& x, const Q3& invh,
                  std::size_t t, bool keep, Domain& d) const {
     if (rings.empty() || rings[0].empty()) return;
-    RingIntegral<Q> ri;
-    auto to_u = [&](const QP2& p) {
-      Q3 P = f.lift(p);
-      return std::array<Q, 3>{(P[0] - x[0]) * invh[0], (P[1] - x[1]) * invh[1], (P[2] - x[2]) * invh[2]};
-    };
-    const QP2 o = rings[0][0];
-    for (const auto& r : rings) add_ring(ri, r, o, to_u);
     SqrtSum F, A;
-    add_piece_values(f, ri, F, A);
+    integrate_rings(f, rings, x, invh, F, A);  // the closed form (exact_piece.h)
     d.factor.add(F);
     d.area.add(A);
     if (keep) {
@@ -214,6 +197,7 @@ struct ExactReference::Impl {
       }
       piece.area = A;
       piece.kernel_integral = F;
+      piece.exact = std::make_shared<const ExactPieceGeometry>(ExactPieceGeometry{f, rings});
       d.pieces.push_back(std::move(piece));
     }
   }
@@ -431,6 +415,7 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
   } else {
     const Q3 y = q3(*yd);
     res.observer.emplace();
+    if (opt.hidden) res.hidden.emplace();
     std::vector<Visible> vy(rs.size());
     bool any_y = false;
     for (std::size_t i = 0; i < rs.size(); ++i) {
@@ -439,6 +424,14 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
         impl_->integrate(rs[i].frame, {rs[i].ring}, x, invh, rs[i].t, opt.keep_pieces, *res.observer);
       else if (vy[i].kind == Visible::Some)
         impl_->integrate_set(rs[i], vy[i].set, x, invh, opt.keep_pieces, *res.observer);
+      // Hidden: the receiver minus its visible set (exact difference), all of it when none is seen.
+      if (opt.hidden && vy[i].kind == Visible::None)
+        impl_->integrate(rs[i].frame, {rs[i].ring}, x, invh, rs[i].t, opt.keep_pieces, *res.hidden);
+      else if (opt.hidden && vy[i].kind == Visible::Some) {
+        PolySet h(to_cgal(rs[i].ring));
+        h.difference(vy[i].set);
+        impl_->integrate_set(rs[i], h, x, invh, opt.keep_pieces, *res.hidden);
+      }
     }
     if (!any_y) res.skipped.push_back("observer_visibility: no occluder meets the pyramid of any receiver");
     if (ancestors.empty()) res.skipped.push_back("ancestors: none given");

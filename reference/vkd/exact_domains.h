@@ -14,6 +14,16 @@
 
 namespace vkd {
 
+struct ExactPieceGeometry;  // a piece's exact rings in its plane frame: reference/vkd/exact_piece.h
+
+/// A convex, hole-free part of a piece, for output formats whose polygons cannot have holes (VTK).
+/// Filled by split_cells() (exact_cells.h); the cells of a piece partition it exactly.
+struct DomainCell {
+  std::vector<Vec3> ring;   ///< counter-clockwise in the piece's frame, exact vertices rounded to double
+  SqrtSum area;             ///< exact area of the cell
+  SqrtSum kernel_integral;  ///< exact F of the cell; the cells of a piece sum to its kernel_integral
+};
+
 /// One planar piece of a domain: a polygon with holes on scene triangle `triangle`. Rings are
 /// given in scene units, the exact vertices rounded to double (outer ring first, then holes).
 struct DomainPiece {
@@ -21,6 +31,8 @@ struct DomainPiece {
   std::vector<std::vector<Vec3>> rings;
   SqrtSum area;             ///< exact area of the piece
   SqrtSum kernel_integral;  ///< exact F of the piece; the pieces of a domain sum to its factor
+  std::shared_ptr<const ExactPieceGeometry> exact;  ///< the exact rings (kept with the piece)
+  std::vector<DomainCell> cells;                    ///< empty until split_cells()
 };
 
 /// A set of surface pieces D with its exact factor F(D) and area.
@@ -32,6 +44,7 @@ struct Domain {
 struct ExactOptions {
   bool keep_pieces = false;    ///< keep the polygons (for VTK output and sample-based checks)
   bool ancestors = true;       ///< compute V(y, x, a_j); false: observer side only (reported skipped)
+  bool hidden = false;         ///< also compute the hidden domain: full minus D(y, x), exactly
 };
 
 struct PhotonVisibility {
@@ -43,6 +56,7 @@ struct ExactQueryResult {
   Domain full;                      ///< all scene surfaces clipped to B(x)
   std::optional<Domain> observer;   ///< D(y, x), when there is an observer
   std::vector<Domain> ancestors;    ///< V(y, x, a_j), in case order
+  std::optional<Domain> hidden;     ///< full minus D(y, x), when ExactOptions::hidden and there is an observer
   std::vector<PhotonVisibility> photons;
   std::vector<std::string> skipped; ///< stages that were provably unnecessary or not asked for
   double time_s = 0;
