@@ -18,6 +18,11 @@ find_package(Catch2 2 REQUIRED)
 find_library(MPFR_LIB mpfr REQUIRED)
 find_library(GMP_LIB gmp REQUIRED)
 find_library(GMPXX_LIB gmpxx REQUIRED)
+# VTK: ParaView's bundled VTK 9.2 (Debian's paraview-dev; libvtk9-dev conflicts with python3-paraview)
+if(NOT VTK_DIR AND EXISTS /usr/lib/x86_64-linux-gnu/cmake/paraview-5.11/vtk)
+  set(VTK_DIR /usr/lib/x86_64-linux-gnu/cmake/paraview-5.11/vtk CACHE PATH "VTK config folder")
+endif()
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 
 # --- core library: no CGAL, no Embree in these sources -------------------------------------
 add_library(vkd_core STATIC
@@ -37,19 +42,29 @@ target_compile_options(vkd_core PRIVATE -Wall -Wextra)
 # --- exact reference: the only code that names a CGAL kernel -------------------------------
 add_library(vkd_reference STATIC
   reference/vkd/exact_domains.cpp
+  reference/vkd/exact_cells.cpp
 )
 target_include_directories(vkd_reference PUBLIC reference)
 target_link_libraries(vkd_reference PUBLIC vkd_core PRIVATE CGAL::CGAL)
 target_compile_definitions(vkd_reference PRIVATE CGAL_USE_GMPXX=1)
 
+# --- VTK output: the only code that includes VTK (never together with CGAL) -----------------
+add_library(vkd_vtk STATIC
+  src/io/vtk_domains.cpp
+)
+target_include_directories(vkd_vtk PUBLIC src reference)
+target_link_libraries(vkd_vtk PUBLIC vkd_core PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+target_compile_options(vkd_vtk PRIVATE -Wall -Wextra)
+
 # --- command-line tool ---------------------------------------------------------------------
 add_executable(vkd
   tools/vkd/main.cpp
   tools/vkd/cmd_factor.cpp
+  tools/vkd/cmd_domains.cpp
   # --- further subcommands: one line each
 )
 target_include_directories(vkd PRIVATE tools/vkd)
-target_link_libraries(vkd PRIVATE vkd_reference vkd_core CLI11::CLI11)
+target_link_libraries(vkd PRIVATE vkd_reference vkd_vtk vkd_core CLI11::CLI11)
 set_target_properties(vkd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # --- tests ---------------------------------------------------------------------------------

@@ -23,6 +23,7 @@ void print_warnings(const Case& c);
 void emit_json(const ojson& j, const std::string& out);
 
 Command add_factor(CLI::App& app);
+Command add_domains(CLI::App& app);
 // --- further subcommands: one declaration each ---------------------------------------------
 
 }  // namespace vkd::cli

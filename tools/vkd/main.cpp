@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::vector<vkd::cli::Command> commands;
   commands.push_back(vkd::cli::add_factor(app));
+  commands.push_back(vkd::cli::add_domains(app));
   // --- further subcommands: one line each ------------------------------------------------------
   try {
     app.parse(argc, argv);
