@@ -82,3 +82,10 @@ target_compile_definitions(vkd_tests PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}
 include(Catch)
 catch_discover_tests(vkd_tests)
 add_test(NAME cli_contract COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/cli_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
+# ParaView checks of `vkd domains` (pvpython, headless through xvfb-run); exit 77 = skipped with the reason
+foreach(mode integrals screenshot)
+  add_test(NAME paraview_domains_${mode}
+           COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/paraview_domains_test.py ${mode} $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/paraview_domains_${mode})
+  set_tests_properties(paraview_domains_${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endforeach()

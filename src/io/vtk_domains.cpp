@@ -173,11 +173,24 @@ void write_points_vtp(const std::string& path, const std::vector<LabelledPoint>&
   auto verts = vtkSmartPointer<vtkCellArray>::New();
   auto role = make_array<vtkStringArray>("role");
   auto code = make_array<vtkIntArray>("role_code");
+  auto label = make_array<vtkStringArray>("label");
   auto kern = make_array<vtkDoubleArray>("kernel");
-  for (const auto& lp : points) {  // one point per entry, even when two coincide (each has a role)
+  for (std::size_t i = 0; i < points.size(); ++i) {  // one point per entry, even when two coincide
+    const LabelledPoint& lp = points[i];
     vtkIdType id = p->InsertNextPoint(lp.p[0], lp.p[1], lp.p[2]);
     verts->InsertNextCell(1, &id);
     role->InsertNextValue(lp.role);
+    // label: the roles of every point at this position, on the first of them only (for display)
+    std::string text;
+    for (std::size_t j = 0; j < points.size(); ++j)
+      if (points[j].p == lp.p) {
+        if (j < i) {
+          text.clear();
+          break;
+        }
+        text += (text.empty() ? "" : " = ") + points[j].role;
+      }
+    label->InsertNextValue(text);
     code->InsertNextValue(lp.role_code);
     kern->InsertNextValue(kernel_value(k, x, lp.p));
   }
@@ -186,6 +199,7 @@ void write_points_vtp(const std::string& path, const std::vector<LabelledPoint>&
   pd->SetVerts(verts);
   pd->GetPointData()->AddArray(role);
   pd->GetPointData()->AddArray(code);
+  pd->GetPointData()->AddArray(label);
   pd->GetPointData()->AddArray(kern);
   write_polydata(path, pd);
 }

@@ -31,7 +31,9 @@ void write_domain_vtp(const std::string& path, const Domain& d, const KernelBox&
 /// cell data `face` (0..5: -x, +x, -y, +y, -z, +z).
 void write_box_vtp(const std::string& path, const KernelBox& k, const Vec3& x);
 
-/// Points as vertices with point data `role` (string), `role_code` and `kernel` (K at the point).
+/// Points as vertices with point data `role` (string), `role_code`, `kernel` (K at the point) and
+/// `label` (for display: the roles of all points at the same position, joined by " = ", on the
+/// first of them; empty on the others).
 void write_points_vtp(const std::string& path, const std::vector<LabelledPoint>& points, const KernelBox& k,
                       const Vec3& x);
 
