@@ -75,13 +75,17 @@ add_executable(vkd_tests
   tests/src/exact_number_test.cpp
   tests/reference/exact_factor_test.cpp
   tests/reference/visibility_test.cpp
+  tests/reference/exact_cells_test.cpp
+  tests/src/io/vtk_domains_test.cpp
 )
-target_link_libraries(vkd_tests PRIVATE vkd_reference vkd_core Catch2::Catch2WithMain)
+target_link_libraries(vkd_tests PRIVATE vkd_reference vkd_vtk vkd_core Catch2::Catch2WithMain
+                      VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_compile_definitions(vkd_tests PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                               VKD_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
 include(Catch)
 catch_discover_tests(vkd_tests)
 add_test(NAME cli_contract COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/cli_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
+add_test(NAME domains_cli COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/domains_cli_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
 # ParaView checks of `vkd domains` (pvpython, headless through xvfb-run); exit 77 = skipped with the reason
 foreach(mode integrals screenshot)
   add_test(NAME paraview_domains_${mode}

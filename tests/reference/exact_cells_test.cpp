@@ -1,0 +1,130 @@
+// Tests of the hidden domain and of split_cells (reference/vkd/exact_cells.h), on cases/occlusion:
+// exact identities (hidden + observer == full as SqrtSums, cells sum to pieces) and closed forms.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "vkd/case.h"
+#include "vkd/exact_cells.h"
+#include "vkd/exact_domains.h"
+
+using namespace vkd;
+
+namespace {
+
+Case occlusion() { return load_case(std::string(VKD_SOURCE_DIR) + "/cases/occlusion/case.json"); }
+
+SqrtSum rational(long p, long q) {  // p/q as a SqrtSum (radicand 1)
+  SqrtSum s;
+  s.add(mpq_class(p, q), mpq_class(1));
+  return s;
+}
+
+SqrtSum sum(const SqrtSum& a, const SqrtSum& b) {
+  SqrtSum s = a;
+  s.add(b);
+  return s;
+}
+
+ExactQueryResult run(const ExactReference& ref, const Case& c, std::size_t qi, bool hidden, bool keep) {
+  ExactOptions o;
+  o.keep_pieces = keep;
+  o.hidden = hidden;
+  const Query& q = c.queries[qi];
+  return ref.query(c.kernel, q.x, c.observer, q.ancestors, q.photons, o);
+}
+
+}  // namespace
+
+TEST_CASE("hidden + observer == full, exactly, on an occluded case", "[reference][hidden]") {
+  Case c = occlusion();
+  ExactReference ref(c.scene);
+  for (std::size_t qi = 0; qi < c.queries.size(); ++qi) {
+    ExactQueryResult r = run(ref, c, qi, true, true);
+    REQUIRE(r.observer);
+    REQUIRE(r.hidden);
+    CHECK(sum(r.hidden->area, r.observer->area) == r.full.area);
+    CHECK(sum(r.hidden->factor, r.observer->factor) == r.full.factor);
+    CHECK_FALSE(r.hidden->area.is_zero());  // both queries have occlusion
+    // the pieces sum exactly to the domain
+    SqrtSum a, f;
+    for (const auto& p : r.hidden->pieces) {
+      a.add(p.area);
+      f.add(p.kernel_integral);
+      CHECK(p.exact);
+    }
+    CHECK(a == r.hidden->area);
+    CHECK(f == r.hidden->factor);
+  }
+}
+
+TEST_CASE("hidden domain of query 0 in closed form", "[reference][hidden]") {
+  // Shadow |x|, |y| <= 1/4 and the strip x in [3/8, 1/2] behind the wall (tests/tools/occlusion_closed_form.py).
+  Case c = occlusion();
+  ExactReference ref(c.scene);
+  ExactQueryResult r = run(ref, c, 0, true, false);
+  REQUIRE(r.hidden);
+  CHECK(r.hidden->area == rational(3, 8));
+  CHECK(r.hidden->factor == rational(99, 1024));
+  CHECK(r.hidden->pieces.empty());  // keep_pieces was off
+}
+
+TEST_CASE("the hidden flag changes no other result", "[reference][hidden]") {
+  Case c = occlusion();
+  ExactReference ref(c.scene);
+  for (std::size_t qi = 0; qi < c.queries.size(); ++qi) {
+    ExactQueryResult a = run(ref, c, qi, false, false), b = run(ref, c, qi, true, true);
+    CHECK_FALSE(a.hidden);
+    CHECK(a.full.factor == b.full.factor);
+    CHECK(a.observer->factor == b.observer->factor);
+    CHECK(a.observer->area == b.observer->area);
+    REQUIRE(a.ancestors.size() == b.ancestors.size());
+    for (std::size_t j = 0; j < a.ancestors.size(); ++j) CHECK(a.ancestors[j].factor == b.ancestors[j].factor);
+  }
+}
+
+TEST_CASE("split_cells: cells partition every piece exactly, non-convex pieces and holes become triangles",
+          "[reference][cells]") {
+  Case c = occlusion();
+  ExactReference ref(c.scene);
+  std::size_t triangulated = 0, with_holes = 0;
+  for (std::size_t qi = 0; qi < c.queries.size(); ++qi) {
+    ExactQueryResult r = run(ref, c, qi, true, true);
+    std::vector<Domain*> ds = {&r.full, &*r.observer, &*r.hidden};
+    for (auto& d : r.ancestors) ds.push_back(&d);
+    for (Domain* d : ds) {
+      split_cells(*d, c.kernel, c.queries[qi].x);
+      SqrtSum da, df;
+      for (const auto& p : d->pieces) {
+        REQUIRE_FALSE(p.cells.empty());
+        SqrtSum a, f;
+        for (const auto& cell : p.cells) {
+          a.add(cell.area);
+          f.add(cell.kernel_integral);
+          CHECK(cell.ring.size() >= 3);
+        }
+        CHECK(a == p.area);
+        CHECK(f == p.kernel_integral);
+        da.add(a);
+        df.add(f);
+        if (p.cells.size() > 1) {
+          ++triangulated;
+          for (const auto& cell : p.cells) CHECK(cell.ring.size() == 3);
+        }
+        if (p.rings.size() > 1) ++with_holes;
+      }
+      CHECK(da == d->area);
+      CHECK(df == d->factor);
+    }
+  }
+  CHECK(triangulated > 0);  // the case exercises the triangulation ...
+  CHECK(with_holes > 0);    // ... and pieces with holes (query 1)
+}
+
+TEST_CASE("split_cells refuses pieces without exact geometry", "[reference][cells]") {
+  Domain d;
+  d.pieces.emplace_back();
+  KernelBox k;
+  k.h = {1, 1, 1};
+  CHECK_THROWS_AS(split_cells(d, k, {0, 0, 0}), std::logic_error);
+}
