@@ -127,7 +127,16 @@ def screenshot(vkd, src, work, pvpython):
         png = os.path.join(work, vtm.replace('.vtm', '-%s.png' % show))
         if os.path.exists(png):
             os.remove(png)
-        run([xvfb, '-a', pvpython, script, os.path.join(out, vtm), '--show', show, '--screenshot', png])
+        # xvfb-run -a picks a free display, but two runs starting at once may race for it: start
+        # the search at a display number of our own and retry once, saying so, if X did not come up.
+        args = [xvfb, '-a', '-n', str(100 + os.getpid() % 400), pvpython, script, os.path.join(out, vtm),
+                '--show', show, '--screenshot', png]
+        r = subprocess.run(args, capture_output=True, text=True, timeout=900)
+        if r.returncode != 0 and 'X server' in r.stderr:
+            print('note: X server did not come up (%s); retrying once' % r.stderr.strip().splitlines()[0][:200])
+            r = subprocess.run(args, capture_output=True, text=True, timeout=900)
+        if r.returncode != 0:
+            print('open_domains.py failed (exit %d):\n%s' % (r.returncode, r.stderr[-4000:]))
         check('%s: screenshot written' % png, os.path.isfile(png) and os.path.getsize(png) > 0)
         if os.path.isfile(png):
             m = json.loads(run([pvpython, measure, 'png', png]).splitlines()[-1])

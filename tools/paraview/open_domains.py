@@ -36,6 +36,7 @@ def parse(argv):
     p.add_argument('--size', default='1280x960', help='screenshot size WxH (default 1280x960)')
     p.add_argument('--camera', default='1.0,-1.6,1.1',
                    help='view direction from the box centre towards the camera, "dx,dy,dz"')
+    p.add_argument('--up', default='0,0,1', help='the view-up direction "ux,uy,uz" (e.g. 0,1,0 for y-up scenes)')
     a, _ = p.parse_known_args(argv)  # the GUI may pass its own options: ignore them
     if not a.vtm:
         fail('no .vtm given (argument or $VKD_DOMAINS)')
@@ -44,7 +45,8 @@ def parse(argv):
     try:
         a.size = [int(v) for v in a.size.lower().split('x')]
         a.camera = [float(v) for v in a.camera.split(',')]
-        assert len(a.size) == 2 and min(a.size) > 0 and len(a.camera) == 3
+        a.up = [float(v) for v in a.up.split(',')]
+        assert len(a.size) == 2 and min(a.size) > 0 and len(a.camera) == 3 and len(a.up) == 3
     except (ValueError, AssertionError):
         fail('bad --size or --camera')
     return a
@@ -106,7 +108,8 @@ def main(argv):
         sc.SetRepresentationType('Wireframe')
         sc.ColorArrayName = ['POINTS', '']
         sc.AmbientColor = sc.DiffuseColor = [0.55, 0.55, 0.6]
-        sc.Opacity = 0.6
+        # big scenes (e.g. Sponza) would hide everything behind their edges: fainter
+        sc.Opacity = 0.6 if blocks['scene'].GetDataInformation().GetNumberOfCells() <= 5000 else 0.08
 
     if 'hidden' in blocks:
         hd = Show(blocks['hidden'], view)
@@ -178,8 +181,7 @@ def main(argv):
     fc = [(fb[2 * m] + fb[2 * m + 1]) / 2 for m in range(3)]
     view.CameraFocalPoint = fc
     view.CameraPosition = [fc[m] + d[m] for m in range(3)]
-    nd = sum(v * v for v in d) ** 0.5
-    view.CameraViewUp = [0, 0, 1] if abs(d[2]) < 0.99 * nd else [0, 1, 0]
+    view.CameraViewUp = a.up
     view.CameraViewAngle = 30
     view.ResetCamera(*fb)
     view.ViewSize = a.size
