@@ -31,8 +31,8 @@ def parse(argv):
     p.add_argument('vtm', nargs='?', default=os.environ.get('VKD_DOMAINS'),
                    help='DIR/query-I.vtm written by vkd domains (default: $VKD_DOMAINS)')
     p.add_argument('--screenshot', help='save a PNG of the view to this file')
-    p.add_argument('--show', default='observer', help='the visible domain to colour: observer (default), '
-                   'clipped or ancestor-J')
+    p.add_argument('--show', help='the domain to colour: observer (the default; clipped when the case has '
+                   'no observer), clipped or ancestor-J')
     p.add_argument('--size', default='1280x960', help='screenshot size WxH (default 1280x960)')
     p.add_argument('--camera', default='1.0,-1.6,1.1',
                    help='view direction from the box centre towards the camera, "dx,dy,dz"')
@@ -67,6 +67,8 @@ def main(argv):
     for need in ('box', 'points'):
         if need not in names:
             fail('%s: no "%s" block: not written by vkd domains?' % (a.vtm, need))
+    if a.show is None:
+        a.show = 'observer' if 'observer' in names else 'clipped'
     if a.show not in names:
         fail('%s: no block "%s" (blocks: %s)' % (a.vtm, a.show, ', '.join(names)))
 
@@ -122,20 +124,23 @@ def main(argv):
     # colour is interpolated linearly between them (a piece whose vertices all lie on the box has
     # K = 0 at every vertex); for display, the cells are subdivided and K is evaluated at the new
     # vertices by its formula. The files' own `kernel` array stays available for colouring.
-    ncells = max(1, blocks[a.show].GetDataInformation().GetNumberOfCells())
-    levels = 0
-    while levels < 6 and ncells * 4 ** (levels + 1) <= 400000:
-        levels += 1
-    fine = Subdivide(registrationName=a.show + ' (subdivided)',
-                     Input=Triangulate(registrationName=a.show + ' (triangulated)', Input=blocks[a.show]),
-                     NumberofSubdivisions=levels)
-    u = ['((coords%s-(%r))/(%r))' % ('XYZ'[m], c[m], h[m]) for m in range(3)]
-    kfun = Calculator(registrationName='K', Input=fine, ResultArrayName='K',
-                      Function='27/64*' + '*'.join('(1-%s^2)' % v for v in u))
-    vis = Show(kfun, view)
+    ncells = blocks[a.show].GetDataInformation().GetNumberOfCells()
+    shown, karray = blocks[a.show], 'kernel'
+    if ncells > 0:  # (an empty domain has nothing to subdivide)
+        levels = 0
+        while levels < 6 and ncells * 4 ** (levels + 1) <= 400000:
+            levels += 1
+        fine = Subdivide(registrationName=a.show + ' (subdivided)',
+                         Input=Triangulate(registrationName=a.show + ' (triangulated)', Input=blocks[a.show]),
+                         NumberofSubdivisions=levels)
+        u = ['((coords%s-(%r))/(%r))' % ('XYZ'[m], c[m], h[m]) for m in range(3)]
+        shown = Calculator(registrationName='K', Input=fine, ResultArrayName='K',
+                           Function='27/64*' + '*'.join('(1-%s^2)' % v for v in u))
+        karray = 'K'
+    vis = Show(shown, view)
     vis.SetRepresentationType('Surface')
-    vis.ColorArrayName = ['POINTS', 'K']
-    lut = GetColorTransferFunction('K')
+    vis.ColorArrayName = ['POINTS', karray]
+    lut = GetColorTransferFunction(karray)
     lut.ApplyPreset('Viridis (matplotlib)', True)
     lut.AutomaticRescaleRangeMode = 'Never'
     lut.RescaleTransferFunction(0.0, 27.0 / 64.0)  # K ranges over [0, (3/4)^3]
