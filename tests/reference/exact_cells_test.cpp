@@ -128,3 +128,50 @@ TEST_CASE("split_cells refuses pieces without exact geometry", "[reference][cell
   k.h = {1, 1, 1};
   CHECK_THROWS_AS(split_cells(d, k, {0, 0, 0}), std::logic_error);
 }
+
+TEST_CASE("checkerboard occluders: shadows touching at vertices, hidden area in closed form, exact cells",
+          "[reference][cells][hidden]") {
+  // Floor z = 0; squares of side 1/16 on a checkerboard at z = 3/2; observer (0, 0, 3): each shadow
+  // is the square of side 1/8 below (scale 2), neighbouring shadows touch only at corners, so the
+  // visible floor pieces have holes that touch each other and the hidden set is n squares of 1/64.
+  Scene s;
+  s.triangles.push_back({{{-4, -4, 0}, {4, -4, 0}, {4, 4, 0}}});
+  s.triangles.push_back({{{-4, -4, 0}, {4, 4, 0}, {-4, 4, 0}}});
+  const double a = 1.0 / 16;
+  long n = 0;
+  for (int i = -4; i < 4; ++i)
+    for (int j = -4; j < 4; ++j)
+      if ((i + j) % 2 == 0 && (i * 7 + j * 3) % 5 != 0) {  // a checkerboard with some squares left out
+        const double x0 = i * a, y0 = j * a;
+        s.triangles.push_back({{{x0, y0, 1.5}, {x0 + a, y0, 1.5}, {x0 + a, y0 + a, 1.5}}});
+        s.triangles.push_back({{{x0, y0, 1.5}, {x0 + a, y0 + a, 1.5}, {x0, y0 + a, 1.5}}});
+        ++n;
+      }
+  ExactReference ref(s);
+  KernelBox k;
+  k.h = {0.5, 0.5, 0.5};
+  ExactOptions o;
+  o.keep_pieces = true;
+  o.hidden = true;
+  ExactQueryResult r = ref.query(k, {0, 0, 0}, Vec3{0, 0, 3}, {{0, 0, 3}}, {}, o);
+  REQUIRE(r.hidden);
+  CHECK(r.hidden->area == rational(n, 64));
+  CHECK(r.observer->area == rational(64 - n, 64));
+  CHECK(sum(r.hidden->factor, r.observer->factor) == r.full.factor);
+  CHECK(r.ancestors[0].factor == r.observer->factor);
+  bool holes = false;
+  for (Domain* d : {&r.full, &*r.observer, &*r.hidden, &r.ancestors[0]}) {
+    split_cells(*d, k, {0, 0, 0});
+    SqrtSum da, df;
+    for (const auto& p : d->pieces) {
+      holes = holes || p.rings.size() > 1;
+      for (const auto& cell : p.cells) {
+        da.add(cell.area);
+        df.add(cell.kernel_integral);
+      }
+    }
+    CHECK(da == d->area);
+    CHECK(df == d->factor);
+  }
+  CHECK(holes);
+}

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numeric>
+#include <unistd.h>
 
 #include "io/vtk_domains.h"
 #include "vkd/case.h"
