@@ -18,6 +18,11 @@ find_package(Catch2 2 REQUIRED)
 find_library(MPFR_LIB mpfr REQUIRED)
 find_library(GMP_LIB gmp REQUIRED)
 find_library(GMPXX_LIB gmpxx REQUIRED)
+# VTK: ParaView's bundled VTK 9.2 (Debian's paraview-dev; libvtk9-dev conflicts with python3-paraview)
+if(NOT VTK_DIR AND EXISTS /usr/lib/x86_64-linux-gnu/cmake/paraview-5.11/vtk)
+  set(VTK_DIR /usr/lib/x86_64-linux-gnu/cmake/paraview-5.11/vtk CACHE PATH "VTK config folder")
+endif()
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 
 # --- core library: no CGAL, no Embree in these sources -------------------------------------
 add_library(vkd_core STATIC
@@ -38,6 +43,7 @@ target_compile_options(vkd_core PRIVATE -Wall -Wextra)
 # --- exact reference: the only code that names a CGAL kernel -------------------------------
 add_library(vkd_reference STATIC
   reference/vkd/exact_domains.cpp
+  reference/vkd/exact_cells.cpp
 )
 target_include_directories(vkd_reference PUBLIC reference)
 target_link_libraries(vkd_reference PUBLIC vkd_core PRIVATE CGAL::CGAL TBB::tbb)
@@ -49,15 +55,24 @@ add_library(vkd_estimate STATIC
 )
 target_link_libraries(vkd_estimate PUBLIC vkd_reference vkd_core)
 
+# --- VTK output: the only code that includes VTK (never together with CGAL) -----------------
+add_library(vkd_vtk STATIC
+  src/io/vtk_domains.cpp
+)
+target_include_directories(vkd_vtk PUBLIC src reference)
+target_link_libraries(vkd_vtk PUBLIC vkd_core PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+target_compile_options(vkd_vtk PRIVATE -Wall -Wextra)
+
 # --- command-line tool ---------------------------------------------------------------------
 add_executable(vkd
   tools/vkd/main.cpp
   tools/vkd/cmd_factor.cpp
   tools/vkd/cmd_estimate.cpp
+  tools/vkd/cmd_domains.cpp
   # --- further subcommands: one line each
 )
 target_include_directories(vkd PRIVATE tools/vkd)
-target_link_libraries(vkd PRIVATE vkd_estimate vkd_reference vkd_core CLI11::CLI11)
+target_link_libraries(vkd PRIVATE vkd_estimate vkd_reference vkd_vtk vkd_core CLI11::CLI11)
 set_target_properties(vkd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # --- tests ---------------------------------------------------------------------------------
@@ -69,11 +84,22 @@ add_executable(vkd_tests
   tests/reference/exact_factor_test.cpp
   tests/reference/visibility_test.cpp
   tests/estimate/density_estimate_test.cpp
+  tests/reference/exact_cells_test.cpp
+  tests/src/io/vtk_domains_test.cpp
 )
-target_link_libraries(vkd_tests PRIVATE vkd_estimate vkd_reference vkd_core Catch2::Catch2WithMain)
+target_link_libraries(vkd_tests PRIVATE vkd_estimate vkd_reference vkd_vtk vkd_core Catch2::Catch2WithMain
+                      VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_compile_definitions(vkd_tests PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                               VKD_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
 include(Catch)
 catch_discover_tests(vkd_tests)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME cli_factor COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/tools/cli_test.py $<TARGET_FILE:vkd>)
+add_test(NAME domains_cli COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/domains_cli_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
+# ParaView checks of `vkd domains` (pvpython, headless through xvfb-run); exit 77 = skipped with the reason
+foreach(mode integrals screenshot)
+  add_test(NAME paraview_domains_${mode}
+           COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/paraview_domains_test.py ${mode} $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/paraview_domains_${mode})
+  set_tests_properties(paraview_domains_${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endforeach()
