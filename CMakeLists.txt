@@ -42,6 +42,22 @@ target_include_directories(vkd_reference PUBLIC reference)
 target_link_libraries(vkd_reference PUBLIC vkd_core PRIVATE CGAL::CGAL)
 target_compile_definitions(vkd_reference PRIVATE CGAL_USE_GMPXX=1)
 
+# --- fast estimators: Embree (src/fast/embree_scene.cpp only), no CGAL ------------------------
+add_library(vkd_fast STATIC
+  src/fast/embree_scene.cpp
+  src/fast/surface_sampler.cpp
+  src/fast/visibility_integrand.cpp
+  src/fast/sample_table.cpp
+  src/fast/estimator.cpp
+  src/fast/mc.cpp
+  src/fast/mc_stratified.cpp
+  src/fast/mc_cv.cpp
+  src/fast/estimate_json.cpp
+)
+target_include_directories(vkd_fast PUBLIC src)
+target_link_libraries(vkd_fast PUBLIC vkd_core TBB::tbb PRIVATE embree)
+target_compile_options(vkd_fast PRIVATE -Wall -Wextra)
+
 # --- command-line tool ---------------------------------------------------------------------
 add_executable(vkd
   tools/vkd/main.cpp
@@ -49,7 +65,7 @@ add_executable(vkd
   # --- further subcommands: one line each
 )
 target_include_directories(vkd PRIVATE tools/vkd)
-target_link_libraries(vkd PRIVATE vkd_reference vkd_core CLI11::CLI11)
+target_link_libraries(vkd PRIVATE vkd_reference vkd_fast vkd_core CLI11::CLI11 TBB::tbb)
 set_target_properties(vkd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # --- tests ---------------------------------------------------------------------------------
@@ -61,7 +77,7 @@ add_executable(vkd_tests
   tests/reference/exact_factor_test.cpp
   tests/reference/visibility_test.cpp
 )
-target_link_libraries(vkd_tests PRIVATE vkd_reference vkd_core Catch2::Catch2WithMain)
+target_link_libraries(vkd_tests PRIVATE vkd_reference vkd_fast vkd_core Catch2::Catch2WithMain)
 target_compile_definitions(vkd_tests PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                               VKD_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
 include(Catch)

@@ -3,15 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
-#include "vkd/plane_frame.h"
-#include "vkd/polygon_integral.h"
-
 namespace vkd {
 
-ClosedForm closed_form_full(const std::vector<Triangle>& triangles, const KernelBox& k, const Vec3& x) {
-  ClosedForm r;
+std::vector<ClippedPiece> clipped_pieces(const std::vector<Triangle>& triangles, const KernelBox& k, const Vec3& x) {
+  std::vector<ClippedPiece> pieces;
   const std::array<double, 3> lo = {-k.h[0], -k.h[1], -k.h[2]}, hi = {k.h[0], k.h[1], k.h[2]};
-  for (const Triangle& t : triangles) {
+  for (std::size_t ti = 0; ti < triangles.size(); ++ti) {
+    const Triangle& t = triangles[ti];
     bool out = false;
     for (int m = 0; m < 3 && !out; ++m) {
       double mn = std::min({t[0][m], t[1][m], t[2][m]}) - x[m], mx = std::max({t[0][m], t[1][m], t[2][m]}) - x[m];
@@ -21,7 +19,9 @@ ClosedForm closed_form_full(const std::vector<Triangle>& triangles, const Kernel
     std::array<std::array<double, 3>, 3> loc;
     for (int v = 0; v < 3; ++v)
       for (int m = 0; m < 3; ++m) loc[v][m] = t[v][m] - x[m];
-    PlaneFrame<double> f;
+    ClippedPiece pc;
+    pc.triangle = ti;
+    PlaneFrame<double>& f = pc.frame;
     if (!f.init(loc)) continue;
     std::vector<Pt2<double>> ring = f.ccw_ring(loc);
     for (const auto& hp : f.box_halfplanes(lo, hi)) {
@@ -36,8 +36,21 @@ ClosedForm closed_form_full(const std::vector<Triangle>& triangles, const Kernel
     };
     add_ring(ri, ring, ring[0], to_u);
     const double elem = std::sqrt(f.N[0] * f.N[0] + f.N[1] * f.N[1] + f.N[2] * f.N[2]) / std::fabs(f.N[f.k]);
-    if (ri.kernel > 0) r.full += ri.kernel * elem * (27.0 / 64.0);
-    if (ri.area > 0) r.area += ri.area * elem;
+    if (ri.kernel > 0) pc.factor = ri.kernel * elem * (27.0 / 64.0);
+    if (ri.area > 0) pc.area = ri.area * elem;
+    if (!(pc.area > 0)) continue;
+    for (const auto& p : ring) pc.ring3.push_back(f.lift(p));
+    pc.ring = std::move(ring);
+    pieces.push_back(std::move(pc));
+  }
+  return pieces;
+}
+
+ClosedForm closed_form_full(const std::vector<Triangle>& triangles, const KernelBox& k, const Vec3& x) {
+  ClosedForm r;
+  for (const ClippedPiece& p : clipped_pieces(triangles, k, x)) {
+    r.full += p.factor;
+    r.area += p.area;
   }
   return r;
 }

@@ -1,9 +1,13 @@
-// closed_form.h: the double-precision closed-form factor (no visibility): the `closed-form` method.
+// closed_form.h: the double-precision closed-form factor (no visibility): the `closed-form` method,
+// and the clipped surface pieces it integrates (reused by the Monte Carlo estimators).
 #pragma once
+#include <cstddef>
 #include <vector>
 
 #include "vkd/geometry.h"
 #include "vkd/kernel.h"
+#include "vkd/plane_frame.h"
+#include "vkd/polygon_integral.h"
 
 namespace vkd {
 
@@ -11,6 +15,22 @@ struct ClosedForm {
   double full = 0;  ///< F of all triangles clipped to B(x)
   double area = 0;  ///< their area
 };
+
+/// One scene triangle clipped to the box B(x), in double precision, in coordinates local to x.
+struct ClippedPiece {
+  std::size_t triangle = 0;       ///< index of the scene triangle
+  PlaneFrame<double> frame;       ///< the triangle's plane frame, in local coordinates (p - x)
+  std::vector<Pt2<double>> ring;  ///< the clipped convex polygon, ccw, projection coordinates
+  std::vector<Vec3> ring3;        ///< the same polygon lifted to 3-D, local coordinates (p - x)
+  double factor = 0;              ///< closed-form F of the piece (area units)
+  double area = 0;                ///< its area (scene units squared)
+};
+
+/// Clips every scene triangle to B(x) (Sutherland-Hodgman in the triangle's plane frame, double,
+/// coordinates local to x) and integrates K over each piece in closed form. Triangles outside the
+/// box, degenerate ones and pieces of zero area are left out. Pieces come in scene order.
+/// \warning a linear pass over all triangles (bounding-box rejection first).
+std::vector<ClippedPiece> clipped_pieces(const std::vector<Triangle>& triangles, const KernelBox& k, const Vec3& x);
 
 /// The same algorithm as the exact reference (clip in a plane frame, integrate the degree-6
 /// polynomial in closed form) in double precision, in coordinates local to x (p - x), so that

@@ -6,6 +6,10 @@
 #include "vkd/closed_form.h"
 #include "vkd/error.h"
 #include "vkd/exact_domains.h"
+#include "fast/estimate_json.h"
+#include "fast/estimator.h"
+
+#include <tbb/global_control.h>
 
 namespace vkd::cli {
 
@@ -19,6 +23,8 @@ struct FactorOptions {
   std::string out;                  // optional output file (written atomically); stdout otherwise
   int samples = 512;                // stochastic methods
   unsigned long long seed = 0;
+  int threads = 0;                  // 0: TBB's default (all cores)
+  bool timing = false;              // stochastic methods: add time_s (not reproducible)
 };
 
 ojson exact_query_json(const ExactQueryResult& r, bool photons, int digits) {
@@ -75,8 +81,23 @@ int run_factor(const FactorOptions& o) {
     }
   }
   // --- further methods ------------------------------------------------------------------------
-  else {
-    throw InputError("unknown method '" + o.method + "' (exact, closed-form)");
+  else if (auto est = fast::make_estimator(o.method)) {
+    if (o.samples < 2) throw InputError("--samples must be at least 2 for method '" + o.method + "' (a stderr needs two)");
+    std::unique_ptr<tbb::global_control> threads;
+    if (o.threads > 0)
+      threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
+    fast::EmbreeScene rays(c.scene.triangles);
+    const fast::FastScene fs{c.scene.triangles, rays};
+    fast::EstimatorSettings set{o.samples, o.seed};
+    j["sampler"] = est->sampler();
+    j["samples"] = o.samples;
+    j["seed"] = o.seed;
+    for (std::size_t qi = 0; qi < c.queries.size(); ++qi) {
+      const auto& q = c.queries[qi];
+      j["queries"].push_back(fast::estimate_json(est->estimate(fs, c.kernel, q.x, c.observer, q.ancestors, qi, set), o.timing));
+    }
+  } else {
+    throw InputError("unknown method '" + o.method + "' (exact, closed-form, mc, mc-stratified, mc-cv)");
   }
   emit_json(j, o.out);
   return 0;
@@ -88,7 +109,7 @@ Command add_factor(CLI::App& app) {
   auto o = std::make_shared<FactorOptions>();
   auto* sub = app.add_subcommand("factor", "normalization factors of a case's queries, as JSON");
   sub->add_option("case", o->case_path, "case file (JSON)")->required();
-  sub->add_option("--method", o->method, "exact | closed-form");
+  sub->add_option("--method", o->method, "exact | closed-form | mc | mc-stratified | mc-cv");
   sub->add_option("--digits", o->digits, "significant digits of exact values (1..50; default 17)")
       ->check(CLI::Range(1, 50));
   sub->add_option("--sides", o->sides, "observer: D(y,x) only; ancestors: also V(y,x,a_j) (default)")
@@ -96,6 +117,9 @@ Command add_factor(CLI::App& app) {
   sub->add_option("--samples", o->samples, "samples per query for stochastic methods (default 512)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--seed", o->seed, "random seed (default 0)");
+  sub->add_option("--threads", o->threads, "worker threads (default: all cores); results do not depend on it")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_flag("--timing", o->timing, "stochastic methods: add time_s per query (not reproducible)");
   sub->add_option("--out", o->out, "write the JSON to this file (atomically) instead of stdout");
   return {sub, [o] { return run_factor(*o); }};
 }

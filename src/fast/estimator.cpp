@@ -1,0 +1,18 @@
+#include "fast/estimator.h"
+
+namespace vkd::fast {
+
+std::unique_ptr<Estimator> make_mc();
+std::unique_ptr<Estimator> make_mc_stratified();
+std::unique_ptr<Estimator> make_mc_cv();
+
+std::unique_ptr<Estimator> make_estimator(const std::string& name) {
+  if (name == "mc") return make_mc();
+  if (name == "mc-stratified") return make_mc_stratified();
+  if (name == "mc-cv") return make_mc_cv();
+  return nullptr;
+}
+
+std::vector<std::string> estimator_names() { return {"mc", "mc-stratified", "mc-cv"}; }
+
+}  // namespace vkd::fast

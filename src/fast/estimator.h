@@ -1,0 +1,68 @@
+// estimator.h: fast estimators of the normalization factors (full, observer, ancestors), each with
+// its own estimate of its standard error. One estimator per file: mc.cpp, mc_stratified.cpp,
+// mc_cv.cpp. Deterministic: results depend only on (seed, query index, sample index), never on
+// the number of threads (counter-based random numbers, reductions in a fixed order).
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fast/embree_scene.h"
+#include "vkd/kernel.h"
+#include "vkd/scene.h"
+
+namespace vkd::fast {
+
+/// Settings of a run: N samples per query (the paper uses 512) and the seed.
+struct EstimatorSettings {
+  int samples = 512;
+  std::uint64_t seed = 0;
+};
+
+/// One factor with its claimed standard error (same units: area).
+struct Value {
+  double value = 0, stderr_ = 0;
+};
+
+/// The estimate of one query, in the shape of the exact output (observer and ancestors only when
+/// there is an observer). Areas: `area_full` is the closed-form clipped area; the observer and
+/// ancestor areas are estimated with the same samples (no stderr claimed for areas).
+struct QueryEstimate {
+  Value full;
+  std::optional<Value> observer;
+  std::vector<Value> ancestors;
+  double area_full = 0;
+  std::optional<double> area_observer;
+  std::vector<double> area_ancestors;
+  long samples = 0;  ///< samples actually drawn (rays: at most samples x (1 + ancestors))
+  double time_s = 0;
+};
+
+/// The scene a run works on: its triangles and their Embree BVH (built once).
+struct FastScene {
+  const std::vector<Triangle>& triangles;
+  const EmbreeScene& rays;
+};
+
+class Estimator {
+ public:
+  virtual ~Estimator() = default;
+  /// The method name of `vkd factor --method`.
+  virtual std::string name() const = 0;
+  /// The sampler, for the output (e.g. the point set of a QMC estimator).
+  virtual std::string sampler() const = 0;
+  /// Estimates the factors of one query: box B(x) of half-widths k.h, observer y (optional),
+  /// ancestors a_j (scene units). `query_index` keys the random streams.
+  virtual QueryEstimate estimate(const FastScene& s, const KernelBox& k, const Vec3& x, const std::optional<Vec3>& y,
+                                 const std::vector<Vec3>& ancestors, std::uint64_t query_index,
+                                 const EstimatorSettings& set) const = 0;
+};
+
+/// "mc", "mc-stratified" or "mc-cv"; nullptr for another name.
+std::unique_ptr<Estimator> make_estimator(const std::string& name);
+/// The names make_estimator accepts.
+std::vector<std::string> estimator_names();
+
+}  // namespace vkd::fast

@@ -1,0 +1,56 @@
+// mc: the paper's Eq. 9. N independent uniform samples on the clipped surfaces in B(x) (pdf 1/A),
+// F_f ~ (A / N) sum_i K(p_i) V_f(p_i); stderr = A s_f / sqrt(N) with s_f the sample standard
+// deviation of K V_f. The full factor is estimated the same way (V = 1).
+#include <chrono>
+
+#include "fast/counter_rng.h"
+#include "fast/estimator.h"
+#include "fast/sample_table.h"
+
+namespace vkd::fast {
+
+namespace {
+
+class Mc : public Estimator {
+ public:
+  std::string name() const override { return "mc"; }
+  std::string sampler() const override { return "independent uniform (splitmix64 counter streams)"; }
+  QueryEstimate estimate(const FastScene& s, const KernelBox& k, const Vec3& x, const std::optional<Vec3>& y,
+                         const std::vector<Vec3>& ancestors, std::uint64_t q, const EstimatorSettings& set) const override {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<ClippedPiece> pieces = clipped_pieces(s.triangles, k, x);
+    const SurfaceSampler sampler(pieces);
+    const VisibilityIntegrand f(s.rays, s.triangles, pieces, k, x, y, ancestors);
+    const std::size_t n = std::size_t(set.samples), M = f.factors();
+    const SampleTable tab = evaluate_rows(f, sampler, n, [&](std::size_t i, double& u1, double& u2) {
+      u1 = uniform01(set.seed, q, 0, i);
+      u2 = uniform01(set.seed, q, 1, i);
+    });
+    const double A = sampler.area();
+    QueryEstimate e;
+    e.samples = long(n);
+    for (const auto& p : pieces) e.area_full += p.area;
+    auto value = [&](std::size_t col) {
+      MeanSe m = mean_se(0, n, [&](std::size_t i) { return tab.at(i, col); });
+      return Value{A * m.mean, A > 0 ? A * m.se : 0.0};
+    };
+    auto area = [&](std::size_t col) { return A * mean_se(0, n, [&](std::size_t i) { return tab.at(i, col); }).mean; };
+    e.full = value(0);
+    if (M > 1) {
+      e.observer = value(1);
+      e.area_observer = area(M + 1);
+      for (std::size_t j = 2; j < M; ++j) {
+        e.ancestors.push_back(value(j));
+        e.area_ancestors.push_back(area(M + j));
+      }
+    }
+    e.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return e;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Estimator> make_mc() { return std::make_unique<Mc>(); }
+
+}  // namespace vkd::fast

@@ -1,0 +1,63 @@
+// mc-cv: control variates. The factor as if nothing occluded is known in closed form (the pieces
+// of the box not seen edge-on, double precision); only the occluded part is estimated:
+//   F_f ~ C_f - (A / N) sum_i K(p_i) (E_f(p_i) - V_f(p_i)),
+// with C_f the closed-form unoccluded factor, E_f = 0 on pieces seen edge-on (else 1) and V_f the
+// visibility, on N independent uniform samples (the streams of mc). Unbiased; where nothing is
+// occluded every residual is 0, so the estimate is C_f with zero stderr. `full` is closed form.
+#include <chrono>
+
+#include "fast/counter_rng.h"
+#include "fast/estimator.h"
+#include "fast/sample_table.h"
+
+namespace vkd::fast {
+
+namespace {
+
+class McCv : public Estimator {
+ public:
+  std::string name() const override { return "mc-cv"; }
+  std::string sampler() const override {
+    return "closed-form unoccluded factor minus independent uniform samples of the occluded part";
+  }
+  QueryEstimate estimate(const FastScene& s, const KernelBox& k, const Vec3& x, const std::optional<Vec3>& y,
+                         const std::vector<Vec3>& ancestors, std::uint64_t q, const EstimatorSettings& set) const override {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<ClippedPiece> pieces = clipped_pieces(s.triangles, k, x);
+    const SurfaceSampler sampler(pieces);
+    const VisibilityIntegrand f(s.rays, s.triangles, pieces, k, x, y, ancestors);
+    const std::size_t M = f.factors();
+    // Without an observer there is nothing to sample: full is closed form.
+    const std::size_t n = M > 1 ? std::size_t(set.samples) : 0;
+    const SampleTable tab = evaluate_rows(f, sampler, n, [&](std::size_t i, double& u1, double& u2) {
+      u1 = uniform01(set.seed, q, 0, i);
+      u2 = uniform01(set.seed, q, 1, i);
+    });
+    const double A = sampler.area();
+    QueryEstimate e;
+    e.samples = long(n);
+    for (const auto& p : pieces) e.area_full += p.area;
+    e.full = {f.unoccluded(0), 0.0};
+    auto value = [&](std::size_t col) {
+      MeanSe m = mean_se(0, n, [&](std::size_t i) { return tab.at(i, 2 * M + col) - tab.at(i, col); });
+      return Value{f.unoccluded(col) - A * m.mean, A > 0 ? A * m.se : 0.0};
+    };
+    auto area = [&](std::size_t col) { return A * mean_se(0, n, [&](std::size_t i) { return tab.at(i, col); }).mean; };
+    if (M > 1) {
+      e.observer = value(1);
+      e.area_observer = area(M + 1);
+      for (std::size_t j = 2; j < M; ++j) {
+        e.ancestors.push_back(value(j));
+        e.area_ancestors.push_back(area(M + j));
+      }
+    }
+    e.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return e;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Estimator> make_mc_cv() { return std::make_unique<McCv>(); }
+
+}  // namespace vkd::fast

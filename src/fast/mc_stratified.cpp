@@ -1,0 +1,83 @@
+// mc-stratified: randomized quasi-Monte Carlo. The N samples are R = min(16, N) independent
+// replicates of an n = floor(N / R) point Hammersley set (i / n, radical inverse base 2 of i),
+// each under its own uniform Cranley-Patterson rotation (a random shift modulo 1), fed through
+// the same measure-preserving map onto the clipped surfaces as mc. Every point is uniform, so each
+// replicate mean is unbiased; the replicates are independent, so the estimate is their mean and
+// stderr = (standard deviation of the R replicate means) / sqrt(R): an honest error bar with R-1
+// degrees of freedom, whatever the smoothness of the integrand.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "fast/counter_rng.h"
+#include "fast/estimator.h"
+#include "fast/sample_table.h"
+
+namespace vkd::fast {
+
+namespace {
+
+double radical_inverse2(std::uint32_t i) {
+  i = (i << 16) | (i >> 16);
+  i = ((i & 0x00ff00ffu) << 8) | ((i & 0xff00ff00u) >> 8);
+  i = ((i & 0x0f0f0f0fu) << 4) | ((i & 0xf0f0f0f0u) >> 4);
+  i = ((i & 0x33333333u) << 2) | ((i & 0xccccccccu) >> 2);
+  i = ((i & 0x55555555u) << 1) | ((i & 0xaaaaaaaau) >> 1);
+  return double(i) * 0x1.0p-32;
+}
+
+double frac(double v) { return v - std::floor(v); }
+
+class McStratified : public Estimator {
+ public:
+  static constexpr std::size_t kReplicates = 16;
+  std::string name() const override { return "mc-stratified"; }
+  std::string sampler() const override {
+    return "randomized QMC: Hammersley point set, Cranley-Patterson rotation, 16 independent replicates";
+  }
+  QueryEstimate estimate(const FastScene& s, const KernelBox& k, const Vec3& x, const std::optional<Vec3>& y,
+                         const std::vector<Vec3>& ancestors, std::uint64_t q, const EstimatorSettings& set) const override {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<ClippedPiece> pieces = clipped_pieces(s.triangles, k, x);
+    const SurfaceSampler sampler(pieces);
+    const VisibilityIntegrand f(s.rays, s.triangles, pieces, k, x, y, ancestors);
+    const std::size_t R = std::min<std::size_t>(kReplicates, std::size_t(set.samples));
+    const std::size_t n = std::size_t(set.samples) / R, M = f.factors();
+    const SampleTable tab = evaluate_rows(f, sampler, R * n, [&](std::size_t row, double& u1, double& u2) {
+      const std::size_t r = row / n, i = row % n;
+      u1 = frac(double(i) / double(n) + uniform01(set.seed, q, 2, r));
+      u2 = frac(radical_inverse2(std::uint32_t(i)) + uniform01(set.seed, q, 3, r));
+    });
+    const double A = sampler.area();
+    QueryEstimate e;
+    e.samples = long(R * n);
+    for (const auto& p : pieces) e.area_full += p.area;
+    auto replicate_mean = [&](std::size_t r, std::size_t col) {
+      double sum = 0;
+      for (std::size_t i = 0; i < n; ++i) sum += tab.at(r * n + i, col);
+      return sum / double(n);
+    };
+    auto value = [&](std::size_t col) {
+      MeanSe m = mean_se(0, R, [&](std::size_t r) { return replicate_mean(r, col); });
+      return Value{A * m.mean, A > 0 ? A * m.se : 0.0};
+    };
+    auto area = [&](std::size_t col) { return A * mean_se(0, R, [&](std::size_t r) { return replicate_mean(r, col); }).mean; };
+    e.full = value(0);
+    if (M > 1) {
+      e.observer = value(1);
+      e.area_observer = area(M + 1);
+      for (std::size_t j = 2; j < M; ++j) {
+        e.ancestors.push_back(value(j));
+        e.area_ancestors.push_back(area(M + j));
+      }
+    }
+    e.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return e;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Estimator> make_mc_stratified() { return std::make_unique<McStratified>(); }
+
+}  // namespace vkd::fast

@@ -1,0 +1,47 @@
+#include "fast/sample_table.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+
+namespace vkd::fast {
+
+SampleTable evaluate_rows(const VisibilityIntegrand& f, const SurfaceSampler& s, std::size_t rows,
+                          const std::function<void(std::size_t, double&, double&)>& unit_point_of) {
+  SampleTable t;
+  t.rows = rows;
+  t.width = f.width();
+  t.v.assign(rows * t.width, 0.0);
+  if (s.area() <= 0) return t;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, 32), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      double u1, u2;
+      unit_point_of(i, u1, u2);
+      f.eval(s.map(u1, u2), &t.v[i * t.width]);
+    }
+  });
+  return t;
+}
+
+MeanSe mean_se(std::size_t begin, std::size_t end, const std::function<double(std::size_t)>& g) {
+  MeanSe m;
+  const std::size_t n = end - begin;
+  if (n == 0) return m;
+  double s = 0;
+  for (std::size_t i = begin; i < end; ++i) s += g(i);
+  m.mean = s / double(n);
+  if (n < 2) {  // one value says nothing about its spread
+    m.se = HUGE_VAL;
+    return m;
+  }
+  double ss = 0;
+  for (std::size_t i = begin; i < end; ++i) {
+    const double d = g(i) - m.mean;
+    ss += d * d;
+  }
+  m.se = std::sqrt(ss / double(n - 1) / double(n));
+  return m;
+}
+
+}  // namespace vkd::fast
