@@ -28,6 +28,7 @@ add_library(vkd_core STATIC
   src/vkd/json_out.cpp
   src/vkd/atomic_file.cpp
   src/vkd/closed_form.cpp
+  src/check/result_check.cpp
 )
 target_include_directories(vkd_core PUBLIC src)
 target_link_libraries(vkd_core PUBLIC nlohmann_json::nlohmann_json ${GMPXX_LIB} ${MPFR_LIB} ${GMP_LIB}
@@ -63,6 +64,7 @@ add_executable(vkd
   tools/vkd/main.cpp
   tools/vkd/cmd_factor.cpp
   # --- further subcommands: one line each
+  tools/vkd/cmd_check.cpp
 )
 target_include_directories(vkd PRIVATE tools/vkd)
 target_link_libraries(vkd PRIVATE vkd_reference vkd_fast vkd_core CLI11::CLI11 TBB::tbb)
@@ -76,6 +78,8 @@ add_executable(vkd_tests
   tests/src/exact_number_test.cpp
   tests/reference/exact_factor_test.cpp
   tests/reference/visibility_test.cpp
+  tests/fast/estimator_test.cpp
+  tests/check/result_check_test.cpp
 )
 target_link_libraries(vkd_tests PRIVATE vkd_reference vkd_fast vkd_core Catch2::Catch2WithMain)
 target_compile_definitions(vkd_tests PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   std::vector<vkd::cli::Command> commands;
   commands.push_back(vkd::cli::add_factor(app));
   // --- further subcommands: one line each ------------------------------------------------------
+  commands.push_back(vkd::cli::add_check(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

@@ -1,0 +1,98 @@
+// vkd check CASE.json RESULTS.json: a CI gate. Judges another renderer's factors (in the output
+// schema of `vkd factor`) against the exact ones. Exit 0: all pass; 1: some fail; 2: bad input.
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "check/result_check.h"
+#include "command.h"
+#include "vkd/atomic_file.h"
+#include "vkd/error.h"
+#include "vkd/exact_domains.h"
+
+namespace vkd::cli {
+
+namespace {
+
+struct CheckCliOptions {
+  std::string case_path, results_path, junit;
+  CheckOptions opt;
+};
+
+nlohmann::json load_json(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw input_error(path, 0, "cannot open results file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    long line = 1;
+    for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) line += text[i] == '\n';
+    std::string what = e.what();
+    auto p = what.find("syntax error");
+    throw input_error(path, line, "malformed JSON: " + (p == std::string::npos ? what : what.substr(p)));
+  }
+}
+
+std::string fmt(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+std::string fmt6(double v) {  // options and test statistics: short
+  char b[64];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+int run_check(const CheckCliOptions& o) {
+  if (!(o.opt.rtol >= 0)) throw InputError("--rtol must be >= 0");
+  if (!(o.opt.alpha > 0 && o.opt.alpha < 1)) throw InputError("--alpha must be in (0, 1)");
+  if (!(o.opt.max_rel_stderr > 0)) throw InputError("--max-rel-stderr must be > 0");
+  Case c = load_case(o.case_path);
+  print_warnings(c);
+  const nlohmann::json results = load_json(o.results_path);
+  std::vector<ExpectedQuery> expected;
+  ExactReference ref(c.scene);
+  for (const auto& q : c.queries) {
+    ExactQueryResult r = ref.query(c.kernel, q.x, c.observer, q.ancestors, {});
+    ExpectedQuery e;
+    e.full = r.full.factor.to_double();
+    if (r.observer) e.observer = r.observer->factor.to_double();
+    for (const auto& d : r.ancestors) e.ancestors.push_back(d.factor.to_double());
+    expected.push_back(e);
+  }
+  const CheckReport rep = check_results(expected, results, o.results_path, o.opt);
+  for (const auto& e : rep.entries) {
+    if (e.pass) continue;
+    std::cout << "FAIL " << o.case_path << " query " << e.query << " " << e.factor << ": expected " << fmt(e.expected)
+              << ", given " << (e.given ? fmt(*e.given) : std::string("null"));
+    if (e.stderr_) std::cout << " (stderr " << fmt(*e.stderr_) << ", z = " << fmt6(e.z) << ")";
+    std::cout << ": " << e.why << "\n";
+  }
+  std::cout << "vkd check: " << rep.entries.size() - rep.failures << " of " << rep.entries.size() << " entries pass ("
+            << rep.stochastic << " z-tests at family-wise alpha " << fmt6(o.opt.alpha);
+  if (rep.stochastic) std::cout << ", |z| <= " << fmt6(rep.z_crit);
+  std::cout << "; rtol " << fmt6(o.opt.rtol) << ")\n";
+  if (!o.junit.empty()) write_file_atomic(o.junit, junit_xml(rep, o.case_path));
+  return rep.failures == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+Command add_check(CLI::App& app) {
+  auto o = std::make_shared<CheckCliOptions>();
+  auto* sub = app.add_subcommand("check", "check another renderer's factors against the exact ones (exit 0 pass, 1 fail, 2 bad input)");
+  sub->add_option("case", o->case_path, "case file (JSON)")->required();
+  sub->add_option("results", o->results_path, "results in the output schema of vkd factor (JSON)")->required();
+  sub->add_option("--rtol", o->opt.rtol, "relative tolerance of entries without stderr (default 1e-9)");
+  sub->add_option("--alpha", o->opt.alpha, "family-wise level of the z-tests, Sidak-corrected (default 1e-3)");
+  sub->add_option("--max-rel-stderr", o->opt.max_rel_stderr, "largest stderr accepted, relative to the factor (default 0.05)");
+  sub->add_option("--junit", o->junit, "also write a JUnit XML report to this file (atomically)");
+  return {sub, [o] { return run_check(*o); }};
+}
+
+}  // namespace vkd::cli
