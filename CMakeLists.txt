@@ -59,16 +59,23 @@ target_include_directories(vkd_fast PUBLIC src)
 target_link_libraries(vkd_fast PUBLIC vkd_core TBB::tbb PRIVATE embree)
 target_compile_options(vkd_fast PRIVATE -Wall -Wextra)
 
+# --- error against run time report (exact + fast) ------------------------------------------
+add_library(vkd_report STATIC src/report/error_report.cpp)
+target_link_libraries(vkd_report PUBLIC vkd_reference vkd_fast vkd_core)
+target_compile_options(vkd_report PRIVATE -Wall -Wextra)
+
 # --- command-line tool ---------------------------------------------------------------------
 add_executable(vkd
   tools/vkd/main.cpp
   tools/vkd/cmd_factor.cpp
   # --- further subcommands: one line each
   tools/vkd/cmd_check.cpp
+  tools/vkd/cmd_report.cpp
 )
 target_include_directories(vkd PRIVATE tools/vkd)
-target_link_libraries(vkd PRIVATE vkd_reference vkd_fast vkd_core CLI11::CLI11 TBB::tbb)
+target_link_libraries(vkd PRIVATE vkd_report vkd_reference vkd_fast vkd_core CLI11::CLI11 TBB::tbb)
 set_target_properties(vkd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_compile_definitions(vkd PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # --- tests ---------------------------------------------------------------------------------
 enable_testing()

@@ -63,5 +63,14 @@ expect "check: wrong number of queries is bad input" 2 "$vkd" check "$case_file"
 expect "check: --alpha out of range is bad input" 2 "$vkd" check "$case_file" "$tmp/exact.json" --alpha 2
 expect "factor: unknown method is bad input" 2 "$vkd" factor "$case_file" --method nope
 
+# vkd report: a small run writes its four files
+expect "report runs (2 seeds, 16 and 64 samples)" 0 "$vkd" report "$case_file" --out "$tmp/rep" --seeds 2 --samples 16 64
+for f in report.csv report.json report.md error_vs_time.png; do
+  [ -s "$tmp/rep/$f" ] && echo "ok   report wrote $f" || { echo "FAIL report did not write $f"; fails=$((fails + 1)); }
+done
+rows=$(($(wc -l <"$tmp/rep/report.csv") - 1))
+# default case: 2 queries with 1 + 1 + 3 and 1 + 1 + 1 factors, 3 estimators, 2 sample counts
+[ "$rows" -eq $(((5 + 3) * 3 * 2)) ] && echo "ok   report.csv has one row per case, query, factor, estimator and sample count" || { echo "FAIL report.csv rows: $rows"; fails=$((fails + 1)); }
+
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]

@@ -25,5 +25,6 @@ void emit_json(const ojson& j, const std::string& out);
 Command add_factor(CLI::App& app);
 // --- further subcommands: one declaration each ---------------------------------------------
 Command add_check(CLI::App& app);
+Command add_report(CLI::App& app);
 
 }  // namespace vkd::cli

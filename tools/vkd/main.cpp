@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   commands.push_back(vkd::cli::add_factor(app));
   // --- further subcommands: one line each ------------------------------------------------------
   commands.push_back(vkd::cli::add_check(app));
+  commands.push_back(vkd::cli::add_report(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
