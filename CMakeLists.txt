@@ -34,6 +34,7 @@ add_library(vkd_core STATIC
   src/vkd/atomic_file.cpp
   src/vkd/closed_form.cpp
   src/vkd/photon_map.cpp
+  src/check/result_check.cpp
 )
 target_include_directories(vkd_core PUBLIC src)
 target_link_libraries(vkd_core PUBLIC nlohmann_json::nlohmann_json ${GMPXX_LIB} ${MPFR_LIB} ${GMP_LIB}
@@ -63,6 +64,27 @@ target_include_directories(vkd_vtk PUBLIC src reference)
 target_link_libraries(vkd_vtk PUBLIC vkd_core PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_compile_options(vkd_vtk PRIVATE -Wall -Wextra)
 
+# --- fast estimators: Embree (src/fast/embree_scene.cpp only), no CGAL ------------------------
+add_library(vkd_fast STATIC
+  src/fast/embree_scene.cpp
+  src/fast/surface_sampler.cpp
+  src/fast/visibility_integrand.cpp
+  src/fast/sample_table.cpp
+  src/fast/estimator.cpp
+  src/fast/mc.cpp
+  src/fast/mc_stratified.cpp
+  src/fast/mc_cv.cpp
+  src/fast/estimate_json.cpp
+)
+target_include_directories(vkd_fast PUBLIC src)
+target_link_libraries(vkd_fast PUBLIC vkd_core TBB::tbb PRIVATE embree)
+target_compile_options(vkd_fast PRIVATE -Wall -Wextra)
+
+# --- error against run time report (exact + fast) ------------------------------------------
+add_library(vkd_report STATIC src/report/error_report.cpp)
+target_link_libraries(vkd_report PUBLIC vkd_reference vkd_fast vkd_core)
+target_compile_options(vkd_report PRIVATE -Wall -Wextra)
+
 # --- command-line tool ---------------------------------------------------------------------
 add_executable(vkd
   tools/vkd/main.cpp
@@ -70,10 +92,13 @@ add_executable(vkd
   tools/vkd/cmd_estimate.cpp
   tools/vkd/cmd_domains.cpp
   # --- further subcommands: one line each
+  tools/vkd/cmd_check.cpp
+  tools/vkd/cmd_report.cpp
 )
 target_include_directories(vkd PRIVATE tools/vkd)
-target_link_libraries(vkd PRIVATE vkd_estimate vkd_reference vkd_vtk vkd_core CLI11::CLI11)
+target_link_libraries(vkd PRIVATE vkd_estimate vkd_report vkd_reference vkd_vtk vkd_fast vkd_core CLI11::CLI11 TBB::tbb)
 set_target_properties(vkd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_compile_definitions(vkd PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # --- tests ---------------------------------------------------------------------------------
 enable_testing()
@@ -86,8 +111,10 @@ add_executable(vkd_tests
   tests/estimate/density_estimate_test.cpp
   tests/reference/exact_cells_test.cpp
   tests/src/io/vtk_domains_test.cpp
+  tests/fast/estimator_test.cpp
+  tests/check/result_check_test.cpp
 )
-target_link_libraries(vkd_tests PRIVATE vkd_estimate vkd_reference vkd_vtk vkd_core Catch2::Catch2WithMain
+target_link_libraries(vkd_tests PRIVATE vkd_estimate vkd_reference vkd_vtk vkd_fast vkd_core Catch2::Catch2WithMain
                       VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_compile_definitions(vkd_tests PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                               VKD_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
@@ -95,6 +122,7 @@ include(Catch)
 catch_discover_tests(vkd_tests)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME cli_factor COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/tools/cli_test.py $<TARGET_FILE:vkd>)
+add_test(NAME estimators_cli COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/estimators_cli_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
 add_test(NAME domains_cli COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/domains_cli_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
 # ParaView checks of `vkd domains` (pvpython, headless through xvfb-run); exit 77 = skipped with the reason
 foreach(mode integrals screenshot)

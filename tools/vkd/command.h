@@ -26,5 +26,7 @@ Command add_factor(CLI::App& app);
 Command add_domains(CLI::App& app);
 // --- further subcommands: one declaration each ---------------------------------------------
 Command add_estimate(CLI::App& app);
+Command add_check(CLI::App& app);
+Command add_report(CLI::App& app);
 
 }  // namespace vkd::cli
