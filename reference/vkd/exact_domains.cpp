@@ -284,7 +284,7 @@ struct ExactReference::Impl {
         std::vector<Vec3> rr;
         for (const auto& p : r) {
           Q3 P = f.lift(p);
-          rr.push_back({P[0].get_d(), P[1].get_d(), P[2].get_d()});
+          rr.push_back({round_to_double(P[0]), round_to_double(P[1]), round_to_double(P[2])});
         }
         piece.rings.push_back(std::move(rr));
       }

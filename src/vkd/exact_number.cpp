@@ -71,6 +71,12 @@ void eval(const std::map<mpz_class, mpq_class>& terms, mpfr_prec_t p, Mpfr& lo, 
 
 }  // namespace
 
+double round_to_double(const mpq_class& q) {
+  Mpfr v(53);
+  mpfr_set_q(v.v, q.get_mpq_t(), MPFR_RNDN);
+  return mpfr_get_d(v.v, MPFR_RNDN);
+}
+
 void SqrtSum::add(const mpq_class& c, const mpq_class& r) {
   if (c < 0 || r < 0) throw std::logic_error("SqrtSum: negative term");
   if (c == 0 || r == 0) return;

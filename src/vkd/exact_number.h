@@ -37,6 +37,10 @@ class SqrtSum {
   std::map<mpz_class, mpq_class> terms_;
 };
 
+/// A rational rounded to the nearest double (ties to even), via MPFR. (mpq_class::get_d()
+/// truncates toward zero.) \warning exactness ends here.
+double round_to_double(const mpq_class& q);
+
 /// The rational value of a double, exactly.
 inline mpq_class exact(double d) {
   mpq_class q(d);

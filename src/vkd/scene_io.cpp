@@ -9,9 +9,11 @@
 #include <algorithm>
 #include <charconv>
 #include <fstream>
+#include <cmath>
 #include <map>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include <gmpxx.h>
 
@@ -51,47 +53,67 @@ void fan(Scene& s, const std::vector<Vec3>& poly) {
   for (std::size_t t = 1; t + 1 < poly.size(); ++t) s.triangles.push_back({poly[0], poly[t], poly[t + 1]});
 }
 
+// Splits a line into whitespace-separated tokens (views into the line).
+void tokens(std::string_view line, std::vector<std::string_view>& out) {
+  out.clear();
+  std::size_t i = 0, n = line.size();
+  while (i < n) {
+    while (i < n && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    std::size_t j = i;
+    while (j < n && line[j] != ' ' && line[j] != '\t' && line[j] != '\r') ++j;
+    if (j > i) out.push_back(line.substr(i, j - i));
+    i = j;
+  }
+}
+
 Scene load_obj(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw input_error(path, 0, "cannot open file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
   Scene s;
   std::vector<Vec3> verts;
-  std::string line;
+  std::vector<Vec3> poly;
+  std::vector<std::string_view> tok;
   long lineno = 0;
   std::set<std::string> ignored;
-  while (std::getline(in, line)) {
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string_view line(text.data() + pos, end - pos);
+    pos = end + 1;
     ++lineno;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
     auto hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    std::istringstream ls(line);
-    std::string kw;
-    if (!(ls >> kw)) continue;
+    if (hash != std::string_view::npos) line = line.substr(0, hash);
+    tokens(line, tok);
+    if (tok.empty()) continue;
+    const std::string_view kw = tok[0];
     if (kw == "v") {
+      if (tok.size() < 4) throw input_error(path, lineno, "vertex needs three coordinates");
       Vec3 p;
-      std::string tok;
       for (int m = 0; m < 3; ++m) {
-        if (!(ls >> tok)) throw input_error(path, lineno, "vertex needs three coordinates");
-        if (!parse_double(tok, p[m])) throw input_error(path, lineno, "malformed number '" + tok + "'");
-        if (!std::isfinite(p[m])) throw input_error(path, lineno, "coordinate is not finite: '" + tok + "'");
+        std::string t(tok[std::size_t(m) + 1]);
+        if (!parse_double(t, p[m])) throw input_error(path, lineno, "malformed number '" + t + "'");
+        if (!std::isfinite(p[m])) throw input_error(path, lineno, "coordinate is not finite: '" + t + "'");
       }
       verts.push_back(p);
     } else if (kw == "f") {
-      std::vector<Vec3> poly;
-      std::string tok;
-      while (ls >> tok) {
-        std::string idx = tok.substr(0, tok.find('/'));
+      poly.clear();
+      for (std::size_t k = 1; k < tok.size(); ++k) {
+        std::string_view idx = tok[k].substr(0, tok[k].find('/'));
         long v = 0;
         auto r = std::from_chars(idx.data(), idx.data() + idx.size(), v);
-        if (r.ec != std::errc() || r.ptr != idx.data() + idx.size() || idx.empty())
-          throw input_error(path, lineno, "malformed face index '" + tok + "'");
+        if (idx.empty() || r.ec != std::errc() || r.ptr != idx.data() + idx.size())
+          throw input_error(path, lineno, "malformed face index '" + std::string(tok[k]) + "'");
         if (v == 0) throw input_error(path, lineno, "face index 0 (OBJ indices start at 1)");
         long n = long(verts.size());
-        long k = v > 0 ? v - 1 : n + v;
-        if (k < 0 || k >= n)
+        long kk = v > 0 ? v - 1 : n + v;
+        if (kk < 0 || kk >= n)
           throw input_error(path, lineno, "face index " + std::to_string(v) + " out of range (" +
                                               std::to_string(n) + " vertices so far)");
-        poly.push_back(verts[std::size_t(k)]);
+        poly.push_back(verts[std::size_t(kk)]);
       }
       if (poly.size() < 3) throw input_error(path, lineno, "face with fewer than three vertices");
       ++s.stats.faces;
@@ -100,7 +122,7 @@ Scene load_obj(const std::string& path) {
                kw == "mtllib" || kw == "vp") {
       // not geometry
     } else {
-      ignored.insert(kw);
+      ignored.insert(std::string(kw));
     }
   }
   for (const auto& k : ignored) s.warnings.push_back(path + ": ignored OBJ statements '" + k + "'");
@@ -189,21 +211,35 @@ Scene load_openmesh(const std::string& path, const std::string& ext) {
 }  // namespace
 
 void analyze_scene(Scene& s, const std::string& what) {
-  std::map<std::array<Vec3, 3>, std::size_t> seen;
   s.stats.degenerate = s.stats.duplicated = 0;
+  std::vector<std::array<Vec3, 3>> keys;
+  keys.reserve(s.triangles.size());
   for (const Triangle& t : s.triangles) {
-    mpq_class e1[3], e2[3];
-    for (int m = 0; m < 3; ++m) {
-      e1[m] = mpq_class(t[1][m]) - mpq_class(t[0][m]);
-      e2[m] = mpq_class(t[2][m]) - mpq_class(t[0][m]);
+    // Degenerate means an exactly zero normal. A double filter settles the clear cases: the
+    // rounding error of the double cross product is below 16 ulp of |e1| |e2|, so a component
+    // larger than 1e-12 |e1| |e2| proves a non-zero normal; anything else is decided exactly.
+    Vec3 e1 = t[1] - t[0], e2 = t[2] - t[0];
+    Vec3 n = cross(e1, e2);
+    double scale = std::max({std::fabs(e1[0]), std::fabs(e1[1]), std::fabs(e1[2])}) *
+                   std::max({std::fabs(e2[0]), std::fabs(e2[1]), std::fabs(e2[2])});
+    bool nonzero = std::max({std::fabs(n[0]), std::fabs(n[1]), std::fabs(n[2])}) > 1e-12 * scale;
+    if (!nonzero) {
+      mpq_class a1[3], a2[3];
+      for (int m = 0; m < 3; ++m) {
+        a1[m] = mpq_class(t[1][m]) - mpq_class(t[0][m]);
+        a2[m] = mpq_class(t[2][m]) - mpq_class(t[0][m]);
+      }
+      mpq_class n0 = a1[1] * a2[2] - a1[2] * a2[1], n1 = a1[2] * a2[0] - a1[0] * a2[2],
+                n2 = a1[0] * a2[1] - a1[1] * a2[0];
+      if (n0 == 0 && n1 == 0 && n2 == 0) ++s.stats.degenerate;
     }
-    mpq_class n0 = e1[1] * e2[2] - e1[2] * e2[1], n1 = e1[2] * e2[0] - e1[0] * e2[2],
-              n2 = e1[0] * e2[1] - e1[1] * e2[0];
-    if (n0 == 0 && n1 == 0 && n2 == 0) ++s.stats.degenerate;
     std::array<Vec3, 3> key = t;
     std::sort(key.begin(), key.end());
-    if (seen[key]++ > 0) ++s.stats.duplicated;
+    keys.push_back(key);
   }
+  std::sort(keys.begin(), keys.end());
+  for (std::size_t i = 1; i < keys.size(); ++i)
+    if (keys[i] == keys[i - 1]) ++s.stats.duplicated;
   if (s.stats.degenerate)
     s.warnings.push_back(what + ": " + std::to_string(s.stats.degenerate) + " degenerate (zero-area) triangles");
   if (s.stats.duplicated)
