@@ -53,6 +53,7 @@ add_library(vkd_fast STATIC
   src/fast/mc.cpp
   src/fast/mc_stratified.cpp
   src/fast/mc_cv.cpp
+  src/fast/occlusion_cull.cpp
   src/fast/estimate_json.cpp
 )
 target_include_directories(vkd_fast PUBLIC src)
@@ -94,3 +95,8 @@ target_compile_definitions(vkd_tests PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}
 include(Catch)
 catch_discover_tests(vkd_tests)
 add_test(NAME cli_contract COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/cli_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
+
+# --- benchmarks (printed, not asserted): build/vkd_bench SOURCE_DIR [SHARED_DIR] ------------
+add_executable(vkd_bench tools/bench/vkd_bench.cpp)
+target_link_libraries(vkd_bench PRIVATE vkd_reference vkd_fast vkd_core TBB::tbb)
+set_target_properties(vkd_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -46,6 +46,11 @@ void occlusion_filter(const RTCFilterFunctionNArguments* args) {
   }
 }
 
+bool collect_primitive(RTCPointQueryFunctionArguments* args) {
+  static_cast<std::vector<std::size_t>*>(args->userPtr)->push_back(args->primID);
+  return false;  // the query ball is not changed
+}
+
 void error_callback(void* user, RTCError code, const char* str) {
   auto* last = static_cast<std::string*>(user);
   *last = "Embree error " + std::to_string(int(code)) + ": " + (str ? str : "");
@@ -126,6 +131,26 @@ EmbreeScene::EmbreeScene(const std::vector<Triangle>& triangles) : impl_(std::ma
 EmbreeScene::~EmbreeScene() {
   if (impl_->scene) rtcReleaseScene(impl_->scene);
   if (impl_->device) rtcReleaseDevice(impl_->device);
+}
+
+std::vector<std::size_t> EmbreeScene::triangles_near_box(const Vec3& lo, const Vec3& hi) const {
+  std::vector<std::size_t> out;
+  if (impl_->tris.empty()) return out;
+  RTCPointQuery q;
+  const Vec3 c = 0.5 * (lo + hi) - impl_->offset, d = hi - lo;
+  double far = 0;  // float rounding of the shifted scene: a margin of a few ulps of its extent
+  for (int k = 0; k < 3; ++k) far = std::max({far, std::fabs(c[k]) + 0.5 * std::fabs(d[k])});
+  q.x = float(c[0]);
+  q.y = float(c[1]);
+  q.z = float(c[2]);
+  q.time = 0;
+  q.radius = float(0.5 * std::sqrt(dot(d, d)) * (1 + 1e-5) + 1e-5 * far + 1e-30);
+  RTCPointQueryContext ctx;
+  rtcInitPointQueryContext(&ctx);
+  rtcPointQuery(impl_->scene, &q, &ctx, collect_primitive, &out);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 std::size_t EmbreeScene::size() const { return impl_->tris.size(); }

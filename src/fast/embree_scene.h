@@ -42,6 +42,10 @@ class EmbreeScene {
   /// the own triangle and touching triangles then count as hits).
   bool occluded_raw(const Vec3& v, const Vec3& p) const;
 
+  /// Indices (ascending) of a superset of the triangles meeting the box lo..hi: Embree point
+  /// query on a ball around the box, enlarged for float rounding; callers reject exactly after.
+  std::vector<std::size_t> triangles_near_box(const Vec3& lo, const Vec3& hi) const;
+
   std::size_t size() const;
   static constexpr double kWiden = 1e-4;
 

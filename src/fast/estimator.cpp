@@ -13,6 +13,11 @@ std::unique_ptr<Estimator> make_estimator(const std::string& name) {
   return nullptr;
 }
 
+std::vector<ClippedPiece> box_pieces(const FastScene& s, const KernelBox& k, const Vec3& x, bool integrate) {
+  const std::vector<std::size_t> cand = s.rays.triangles_near_box(x - k.h, x + k.h);
+  return clipped_pieces(s.triangles, k, x, &cand, integrate);
+}
+
 std::vector<std::string> estimator_names() { return {"mc", "mc-stratified", "mc-cv"}; }
 
 }  // namespace vkd::fast

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fast/embree_scene.h"
+#include "vkd/closed_form.h"
 #include "vkd/kernel.h"
 #include "vkd/scene.h"
 
@@ -45,6 +46,10 @@ struct FastScene {
   const std::vector<Triangle>& triangles;
   const EmbreeScene& rays;
 };
+
+/// The scene's triangles clipped to B(x) (closed form per piece), candidates from the BVH.
+/// `integrate` false: polygons and areas only (factor left 0).
+std::vector<ClippedPiece> box_pieces(const FastScene& s, const KernelBox& k, const Vec3& x, bool integrate = true);
 
 class Estimator {
  public:

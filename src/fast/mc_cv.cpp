@@ -4,10 +4,13 @@
 // with C_f the closed-form unoccluded factor, E_f = 0 on pieces seen edge-on (else 1) and V_f the
 // visibility, on N independent uniform samples (the streams of mc). Unbiased; where nothing is
 // occluded every residual is 0, so the estimate is C_f with zero stderr. `full` is closed form.
+// Only the pieces that may be occluded from y or some a_j (occlusion_cull.h) are sampled, with
+// pdf 1/A' (A' their area); on the others V_f = E_f, so the residual is 0 there.
 #include <chrono>
 
 #include "fast/counter_rng.h"
 #include "fast/estimator.h"
+#include "fast/occlusion_cull.h"
 #include "fast/sample_table.h"
 
 namespace vkd::fast {
@@ -23,12 +26,24 @@ class McCv : public Estimator {
   QueryEstimate estimate(const FastScene& s, const KernelBox& k, const Vec3& x, const std::optional<Vec3>& y,
                          const std::vector<Vec3>& ancestors, std::uint64_t q, const EstimatorSettings& set) const override {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<ClippedPiece> pieces = clipped_pieces(s.triangles, k, x);
-    const SurfaceSampler sampler(pieces);
-    const VisibilityIntegrand f(s.rays, s.triangles, pieces, k, x, y, ancestors);
+    const std::vector<ClippedPiece> pieces = box_pieces(s, k, x);
+    const VisibilityIntegrand all(s.rays, s.triangles, pieces, k, x, y, ancestors);
+    // Only pieces that some viewpoint may see occluded are sampled: elsewhere V_f = E_f exactly.
+    std::vector<ClippedPiece> occ;
+    if (y) {
+      std::vector<unsigned char> may = may_be_occluded_all(s, pieces, k, x, *y);
+      for (const auto& a : ancestors) {
+        const std::vector<unsigned char> ma = may_be_occluded_all(s, pieces, k, x, a);
+        for (std::size_t i = 0; i < may.size(); ++i) may[i] = may[i] || ma[i];
+      }
+      for (std::size_t i = 0; i < pieces.size(); ++i)
+        if (may[i]) occ.push_back(pieces[i]);
+    }
+    const SurfaceSampler sampler(occ);
+    const VisibilityIntegrand f(s.rays, s.triangles, occ, k, x, y, ancestors);
     const std::size_t M = f.factors();
-    // Without an observer there is nothing to sample: full is closed form.
-    const std::size_t n = M > 1 ? std::size_t(set.samples) : 0;
+    // Without an observer, or with nothing that may occlude, there is nothing to sample.
+    const std::size_t n = M > 1 && !occ.empty() ? std::size_t(set.samples) : 0;
     const SampleTable tab = evaluate_rows(f, sampler, n, [&](std::size_t i, double& u1, double& u2) {
       u1 = uniform01(set.seed, q, 0, i);
       u2 = uniform01(set.seed, q, 1, i);
@@ -37,12 +52,17 @@ class McCv : public Estimator {
     QueryEstimate e;
     e.samples = long(n);
     for (const auto& p : pieces) e.area_full += p.area;
-    e.full = {f.unoccluded(0), 0.0};
+    e.full = {all.unoccluded(0), 0.0};
     auto value = [&](std::size_t col) {
       MeanSe m = mean_se(0, n, [&](std::size_t i) { return tab.at(i, 2 * M + col) - tab.at(i, col); });
-      return Value{f.unoccluded(col) - A * m.mean, A > 0 ? A * m.se : 0.0};
+      return Value{all.unoccluded(col) - A * m.mean, n > 0 ? A * m.se : 0.0};
     };
-    auto area = [&](std::size_t col) { return A * mean_se(0, n, [&](std::size_t i) { return tab.at(i, col); }).mean; };
+    // Areas: the unoccluded pieces' area (not sampled) plus the sampled part's visible area.
+    double area_unsampled = e.area_full;
+    for (const auto& p : occ) area_unsampled -= p.area;
+    auto area = [&](std::size_t col) {
+      return area_unsampled + A * mean_se(0, n, [&](std::size_t i) { return tab.at(i, col); }).mean;
+    };
     if (M > 1) {
       e.observer = value(1);
       e.area_observer = area(M + 1);

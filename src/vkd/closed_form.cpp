@@ -5,10 +5,13 @@
 
 namespace vkd {
 
-std::vector<ClippedPiece> clipped_pieces(const std::vector<Triangle>& triangles, const KernelBox& k, const Vec3& x) {
+std::vector<ClippedPiece> clipped_pieces(const std::vector<Triangle>& triangles, const KernelBox& k, const Vec3& x,
+                                         const std::vector<std::size_t>* candidates, bool integrate) {
   std::vector<ClippedPiece> pieces;
   const std::array<double, 3> lo = {-k.h[0], -k.h[1], -k.h[2]}, hi = {k.h[0], k.h[1], k.h[2]};
-  for (std::size_t ti = 0; ti < triangles.size(); ++ti) {
+  const std::size_t n = candidates ? candidates->size() : triangles.size();
+  for (std::size_t c = 0; c < n; ++c) {
+    const std::size_t ti = candidates ? (*candidates)[c] : c;
     const Triangle& t = triangles[ti];
     bool out = false;
     for (int m = 0; m < 3 && !out; ++m) {
@@ -30,11 +33,14 @@ std::vector<ClippedPiece> clipped_pieces(const std::vector<Triangle>& triangles,
     }
     if (ring.size() < 3) continue;
     RingIntegral<double> ri;
+    if (!integrate) {  // the area alone, by the shoelace formula of the fan
+      for (std::size_t e = 1; e + 1 < ring.size(); ++e) ri.area += cross2(ring[0], ring[e], ring[e + 1]) / 2;
+    }
     auto to_u = [&](const Pt2<double>& p) {
       auto P = f.lift(p);
       return std::array<double, 3>{P[0] / k.h[0], P[1] / k.h[1], P[2] / k.h[2]};
     };
-    add_ring(ri, ring, ring[0], to_u);
+    if (integrate) add_ring(ri, ring, ring[0], to_u);
     const double elem = std::sqrt(f.N[0] * f.N[0] + f.N[1] * f.N[1] + f.N[2] * f.N[2]) / std::fabs(f.N[f.k]);
     if (ri.kernel > 0) pc.factor = ri.kernel * elem * (27.0 / 64.0);
     if (ri.area > 0) pc.area = ri.area * elem;

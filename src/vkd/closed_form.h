@@ -30,7 +30,11 @@ struct ClippedPiece {
 /// coordinates local to x) and integrates K over each piece in closed form. Triangles outside the
 /// box, degenerate ones and pieces of zero area are left out. Pieces come in scene order.
 /// \warning a linear pass over all triangles (bounding-box rejection first).
-std::vector<ClippedPiece> clipped_pieces(const std::vector<Triangle>& triangles, const KernelBox& k, const Vec3& x);
+/// `candidates`: when given, only these triangle indices (ascending) are considered, e.g. from an
+/// acceleration structure; they must include every triangle meeting the box. `integrate` false:
+/// leave `factor` 0 (samplers that need only the polygons and areas skip the closed form).
+std::vector<ClippedPiece> clipped_pieces(const std::vector<Triangle>& triangles, const KernelBox& k, const Vec3& x,
+                                         const std::vector<std::size_t>* candidates = nullptr, bool integrate = true);
 
 /// The same algorithm as the exact reference (clip in a plane frame, integrate the degree-6
 /// polynomial in closed form) in double precision, in coordinates local to x (p - x), so that

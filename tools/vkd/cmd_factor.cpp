@@ -96,6 +96,8 @@ int run_factor(const FactorOptions& o) {
       const auto& q = c.queries[qi];
       j["queries"].push_back(fast::estimate_json(est->estimate(fs, c.kernel, q.x, c.observer, q.ancestors, qi, set), o.timing));
     }
+  } else if (o.method == "float-split") {
+    throw InputError("method 'float-split' is not implemented yet (issue 4: the exact splitting in double precision)");
   } else {
     throw InputError("unknown method '" + o.method + "' (exact, closed-form, mc, mc-stratified, mc-cv)");
   }

@@ -1,0 +1,202 @@
+// vkd_bench: benchmarks of the fast estimators, printed, never asserted.
+//   vkd_bench [SOURCE_DIR] [SHARED_DIR]
+// 1. mc at 512 samples against raw rtcOccluded1 throughput on the same rays (one thread).
+// 2. mc-cv against mc: relative RMSE at equal run time on occluded cases (64 seeds).
+// 3. closed-form triangle integrals per second on one core.
+// 4. exact against mc (512 samples): time per query on cases/default and on Sponza.
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include "fast/counter_rng.h"
+#include "fast/estimator.h"
+#include "fast/surface_sampler.h"
+#include "vkd/case.h"
+#include "vkd/closed_form.h"
+#include "vkd/exact_domains.h"
+
+using namespace vkd;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::vector<double> flat(const fast::QueryEstimate& e) {
+  std::vector<double> v{e.full.value};
+  if (e.observer) {
+    v.push_back(e.observer->value);
+    for (const auto& a : e.ancestors) v.push_back(a.value);
+  }
+  return v;
+}
+
+std::vector<double> flat_exact(const ExactQueryResult& r) {
+  std::vector<double> v{r.full.factor.to_double()};
+  if (r.observer) {
+    v.push_back(r.observer->factor.to_double());
+    for (const auto& a : r.ancestors) v.push_back(a.factor.to_double());
+  }
+  return v;
+}
+
+// 1. The estimator's time against the time of its own rays alone.
+void bench_rays(const Case& c) {
+  fast::EmbreeScene rays(c.scene.triangles);
+  auto mc = fast::make_estimator("mc");
+  const int reps = 400, N = 512;
+  double t_mc = 0, t_filtered = 0, t_raw = 0;
+  long nrays = 0, hits_f = 0, hits_r = 0;
+  for (std::size_t qi = 0; qi < c.queries.size(); ++qi) {
+    const Query& q = c.queries[qi];
+    auto t0 = Clock::now();
+    for (int s = 0; s < reps; ++s)
+      mc->estimate({c.scene.triangles, rays}, c.kernel, q.x, c.observer, q.ancestors, qi, {N, std::uint64_t(s)});
+    t_mc += since(t0);
+    // The same rays: the same sample points (mc's streams), y first, ancestors where y sees.
+    std::vector<std::pair<Vec3, Vec3>> segs;
+    std::vector<std::size_t> own;
+    const auto pieces = clipped_pieces(c.scene.triangles, c.kernel, q.x);
+    const fast::SurfaceSampler sm(pieces);
+    for (int s = 0; s < reps; ++s)
+      for (int i = 0; i < N; ++i) {
+        auto p = sm.map(fast::uniform01(s, qi, 0, i), fast::uniform01(s, qi, 1, i));
+        const Vec3 P = q.x + p.local;
+        const std::size_t t = pieces[p.piece].triangle;
+        segs.push_back({*c.observer, P});
+        own.push_back(t);
+        if (rays.visible(*c.observer, P, t))
+          for (const auto& a : q.ancestors) segs.push_back({a, P}), own.push_back(t);
+      }
+    nrays += long(segs.size());
+    t0 = Clock::now();
+    for (std::size_t r = 0; r < segs.size(); ++r) hits_f += !rays.visible(segs[r].first, segs[r].second, own[r]);
+    t_filtered += since(t0);
+    t0 = Clock::now();
+    for (const auto& sg : segs) hits_r += rays.occluded_raw(sg.first, sg.second);
+    t_raw += since(t0);
+  }
+  std::printf("[1] mc, 512 samples, one thread, %s: %.3g s per query; its %ld rays: raw rtcOccluded1 %.3g Mrays/s "
+              "(%.3g s), with the filter %.3g Mrays/s (%.3g s)\n",
+              c.path.c_str(), t_mc / (reps * c.queries.size()), nrays, nrays / t_raw * 1e-6, t_raw, nrays / t_filtered * 1e-6,
+              t_filtered);
+  std::printf("    overhead beyond ray queries: (t_mc - t_raw) / t_raw = %.2f ; (t_mc - t_filtered) / t_filtered = %.2f ; "
+              "fraction of mc time in raw rays %.2f (raw hits %ld, filtered hits %ld)\n",
+              (t_mc - t_raw) / t_raw, (t_mc - t_filtered) / t_filtered, t_raw / t_mc, hits_r, hits_f);
+}
+
+// 2. mc-cv against mc at equal time.
+void bench_cv(const Case& c) {
+  fast::EmbreeScene rays(c.scene.triangles);
+  ExactReference ref(c.scene);
+  auto mc = fast::make_estimator("mc"), cv = fast::make_estimator("mc-cv");
+  const int seeds = 64;
+  for (std::size_t qi = 0; qi < c.queries.size(); ++qi) {
+    const Query& q = c.queries[qi];
+    const auto ex = flat_exact(ref.query(c.kernel, q.x, c.observer, q.ancestors, {}));
+    auto timed = [&](const fast::Estimator& e, int n, double& secs) {
+      std::vector<double> se2(ex.size(), 0);
+      auto t0 = Clock::now();
+      for (int s = 0; s < seeds; ++s) {
+        auto v = flat(e.estimate({c.scene.triangles, rays}, c.kernel, q.x, c.observer, q.ancestors, qi, {n, std::uint64_t(s)}));
+        for (std::size_t f = 0; f < ex.size(); ++f) se2[f] += std::pow((v[f] - ex[f]) / ex[f], 2);
+      }
+      secs = since(t0) / seeds;
+      for (auto& x : se2) x = std::sqrt(x / seeds);
+      return se2;
+    };
+    double t_mc, t_cv;
+    auto r_mc = timed(*mc, 512, t_mc);
+    timed(*cv, 512, t_cv);
+    const int n_cv = std::max(2, int(512 * t_mc / t_cv));
+    auto r_cv = timed(*cv, n_cv, t_cv);
+    for (std::size_t f = 1; f < ex.size(); ++f)
+      std::printf("[2] %s q%zu %s: mc (512, %.3g s) rel RMSE %.3g; mc-cv (%d samples, %.3g s) rel RMSE %.3g; ratio %.2f\n",
+                  c.path.c_str(), qi, f == 1 ? "observer" : ("ancestors[" + std::to_string(f - 2) + "]").c_str(), t_mc,
+                  r_mc[f], n_cv, t_cv, r_cv[f], r_mc[f] / r_cv[f]);
+  }
+}
+
+// 3. Closed-form integrals of triangles (clipped by the box) per second, one core.
+void bench_closed_form() {
+  std::mt19937_64 g(1);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Triangle> tris(200000);
+  for (auto& t : tris) {
+    Vec3 o{0.8 * u(g), 0.8 * u(g), 0.8 * u(g)};
+    for (auto& v : t) v = o + Vec3{0.3 * u(g), 0.3 * u(g), 0.3 * u(g)};
+  }
+  KernelBox k;
+  k.h = {1, 1, 1};
+  double sum = 0;
+  auto t0 = Clock::now();
+  const int reps = 5;
+  for (int r = 0; r < reps; ++r) sum += closed_form_full(tris, k, {0, 0, 0}).full;
+  const double t = since(t0);
+  std::printf("[3] closed-form: %.3g million triangle integrals per second on one core (clipping included; %zu triangles "
+              "x %d, checksum %.6g)\n",
+              reps * tris.size() / t * 1e-6, tris.size(), reps, sum);
+}
+
+// 4. Exact against mc at 512 samples, time per query.
+void bench_exact_vs_mc(const Case& c, const std::string& label) {
+  fast::EmbreeScene rays(c.scene.triangles);
+  auto t0 = Clock::now();
+  ExactReference ref(c.scene);
+  const double t_build = since(t0);
+  auto mc = fast::make_estimator("mc");
+  double t_ex = 0, t_mc = 0;
+  for (std::size_t qi = 0; qi < c.queries.size(); ++qi) {
+    const Query& q = c.queries[qi];
+    t0 = Clock::now();
+    ref.query(c.kernel, q.x, c.observer, q.ancestors, {});
+    t_ex += since(t0);
+    std::printf("    %s query %zu: exact %.3g s\n", label.c_str(), qi, since(t0));
+    t0 = Clock::now();
+    for (int s = 0; s < 20; ++s)
+      mc->estimate({c.scene.triangles, rays}, c.kernel, q.x, c.observer, q.ancestors, qi, {512, std::uint64_t(s)});
+    t_mc += since(t0) / 20;
+  }
+  const double n = double(c.queries.size());
+  std::printf("[4] %s (%zu triangles, %zu queries): exact %.3g s per query, mc(512) %.3g s per query, ratio %.0f "
+              "(exact AABB tree build %.3g s)\n",
+              label.c_str(), c.scene.triangles.size(), c.queries.size(), t_ex / n, t_mc / n, t_ex / t_mc, t_build);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string src = argc > 1 ? argv[1] : ".", shared = argc > 2 ? argv[2] : src + "/../shared";
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  Case def = load_case(src + "/cases/default/case.json");
+  bench_rays(def);
+  bench_cv(def);
+  bench_closed_form();
+  bench_exact_vs_mc(def, "cases/default");
+  // Sponza: a few queries on surface points (centroids of seeded random triangles).
+  try {
+    Case sp;
+    sp.path = shared + "/scenes/sponza.obj";
+    sp.scene = load_mesh(sp.path);
+    sp.kernel.h = {2, 2, 2};
+    sp.observer = Vec3{0, 60, 0};
+    std::mt19937_64 g(3);
+    for (int i = 0; i < 3; ++i) {
+      const Triangle& t = sp.scene.triangles[g() % sp.scene.triangles.size()];
+      Query q;
+      q.x = (1.0 / 3) * (t[0] + t[1] + t[2]);
+      q.ancestors = {Vec3{30, 80, 10}};
+      sp.queries.push_back(q);
+    }
+    bench_rays(sp);
+    bench_exact_vs_mc(sp, "sponza.obj");
+  } catch (const std::exception& e) {
+    std::printf("[4] sponza: skipped (%s)\n", e.what());
+  }
+  return 0;
+}
