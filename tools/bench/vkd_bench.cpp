@@ -167,6 +167,43 @@ void bench_exact_vs_mc(const Case& c, const std::string& label) {
               label.c_str(), c.scene.triangles.size(), c.queries.size(), t_ex / n, t_mc / n, t_ex / t_mc, t_build);
 }
 
+// 5. The remaining float/double effects of visibility on grazing configurations: mc with many
+// samples (8 seeds x 2^18) against the exact factor; |z| well below 4 means no visible bias.
+void bench_grazing() {
+  for (double height : {1e-2, 1e-4, 1e-6}) {
+    Case c;
+    c.path = "grazing";
+    auto quad = [&](Vec3 a, Vec3 b, Vec3 cc, Vec3 d) {
+      c.scene.triangles.push_back({a, b, cc});
+      c.scene.triangles.push_back({a, cc, d});
+    };
+    quad({-3, -3, 0}, {3, -3, 0}, {3, 3, 0}, {-3, 3, 0});
+    // a low step whose shadow edge crosses the box
+    quad({-0.6, -1, 0}, {-0.6, 1, 0}, {-0.6, 1, 0.3 * height}, {-0.6, -1, 0.3 * height});
+    c.kernel.h = {0.5, 0.5, 0.5};
+    c.observer = Vec3{-2.5, 0.1, height};
+    c.queries.push_back({{0, 0, 0}, {Vec3{2, 0, 2 * height}}, {}});
+    fast::EmbreeScene rays(c.scene.triangles);
+    ExactReference ref(c.scene);
+    const auto ex = flat_exact(ref.query(c.kernel, c.queries[0].x, c.observer, c.queries[0].ancestors, {}));
+    for (const std::string m : {"mc", "mc-cv"}) {
+      auto est = fast::make_estimator(m);
+      const int seeds = 8, n = 1 << 18;
+      std::vector<double> mean(ex.size(), 0), var(ex.size(), 0);
+      for (int sd = 0; sd < seeds; ++sd) {
+        auto e = est->estimate({c.scene.triangles, rays}, c.kernel, c.queries[0].x, c.observer, c.queries[0].ancestors, 0,
+                               {n, std::uint64_t(sd)});
+        std::vector<double> v = flat(e), se{e.full.stderr_, e.observer->stderr_, e.ancestors[0].stderr_};
+        for (std::size_t f = 0; f < ex.size(); ++f) mean[f] += v[f] / seeds, var[f] += se[f] * se[f] / (seeds * seeds);
+      }
+      std::printf("[5] grazing observer at height %g: %s observer exact %.6g, estimate %.6g, z = %.2f; ancestor exact %.6g, "
+                  "z = %.2f (%d x %d samples)\n",
+                  height, m.c_str(), ex[1], mean[1], var[1] > 0 ? (mean[1] - ex[1]) / std::sqrt(var[1]) : 0.0, ex[2],
+                  var[2] > 0 ? (mean[2] - ex[2]) / std::sqrt(var[2]) : 0.0, seeds, n);
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -177,6 +214,7 @@ int main(int argc, char** argv) {
   bench_rays(def);
   bench_cv(def);
   bench_closed_form();
+  bench_grazing();
   bench_exact_vs_mc(def, "cases/default");
   // Sponza: a few queries on surface points (centroids of seeded random triangles).
   try {
