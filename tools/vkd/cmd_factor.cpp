@@ -89,9 +89,11 @@ int run_factor(const FactorOptions& o) {
     fast::EmbreeScene rays(c.scene.triangles);
     const fast::FastScene fs{c.scene.triangles, rays};
     fast::EstimatorSettings set{o.samples, o.seed};
+    j.erase("queries");  // keep the run's settings before the queries
     j["sampler"] = est->sampler();
     j["samples"] = o.samples;
     j["seed"] = o.seed;
+    j["queries"] = ojson::array();
     for (std::size_t qi = 0; qi < c.queries.size(); ++qi) {
       const auto& q = c.queries[qi];
       j["queries"].push_back(fast::estimate_json(est->estimate(fs, c.kernel, q.x, c.observer, q.ancestors, qi, set), o.timing));
