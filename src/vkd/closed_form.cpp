@@ -27,10 +27,14 @@ std::vector<ClippedPiece> clipped_pieces(const std::vector<Triangle>& triangles,
     PlaneFrame<double>& f = pc.frame;
     if (!f.init(loc)) continue;
     std::vector<Pt2<double>> ring = f.ccw_ring(loc);
-    for (const auto& hp : f.box_halfplanes(lo, hi)) {
-      ring = clip_halfplane(ring, hp);
-      if (ring.size() < 3) break;
-    }
+    bool inside = true;  // a triangle inside the box is its own clipped piece: skip the clipping
+    for (int v = 0; v < 3; ++v)
+      for (int m = 0; m < 3; ++m) inside = inside && loc[v][m] >= lo[m] && loc[v][m] <= hi[m];
+    if (!inside)
+      for (const auto& hp : f.box_halfplanes(lo, hi)) {
+        ring = clip_halfplane(ring, hp);
+        if (ring.size() < 3) break;
+      }
     if (ring.size() < 3) continue;
     RingIntegral<double> ri;
     if (!integrate) {  // the area alone, by the shoelace formula of the fan
