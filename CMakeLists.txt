@@ -74,6 +74,7 @@ add_library(vkd_fast STATIC
   src/fast/mc.cpp
   src/fast/mc_stratified.cpp
   src/fast/mc_cv.cpp
+  src/fast/occlusion_cull.cpp
   src/fast/estimate_json.cpp
 )
 target_include_directories(vkd_fast PUBLIC src)
@@ -131,3 +132,8 @@ foreach(mode integrals screenshot)
                    ${CMAKE_BINARY_DIR}/paraview_domains_${mode})
   set_tests_properties(paraview_domains_${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endforeach()
+
+# --- benchmarks (printed, not asserted): build/vkd_bench SOURCE_DIR [SHARED_DIR] ------------
+add_executable(vkd_bench tools/bench/vkd_bench.cpp)
+target_link_libraries(vkd_bench PRIVATE vkd_reference vkd_fast vkd_core TBB::tbb)
+set_target_properties(vkd_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

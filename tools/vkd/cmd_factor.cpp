@@ -89,13 +89,17 @@ int run_factor(const FactorOptions& o) {
     fast::EmbreeScene rays(c.scene.triangles);
     const fast::FastScene fs{c.scene.triangles, rays};
     fast::EstimatorSettings set{o.samples, o.seed};
+    j.erase("queries");  // keep the run's settings before the queries
     j["sampler"] = est->sampler();
     j["samples"] = o.samples;
     j["seed"] = o.seed;
+    j["queries"] = ojson::array();
     for (std::size_t qi = 0; qi < c.queries.size(); ++qi) {
       const auto& q = c.queries[qi];
       j["queries"].push_back(fast::estimate_json(est->estimate(fs, c.kernel, q.x, c.observer, q.ancestors, qi, set), o.timing));
     }
+  } else if (o.method == "float-split") {
+    throw InputError("method 'float-split' is not implemented yet (issue 4: the exact splitting in double precision)");
   } else {
     throw InputError("unknown method '" + o.method + "' (exact, closed-form, mc, mc-stratified, mc-cv)");
   }
