@@ -76,6 +76,7 @@ add_library(vkd_fast STATIC
   src/fast/mc_cv.cpp
   src/fast/occlusion_cull.cpp
   src/fast/estimate_json.cpp
+  src/fast/float_split.cpp
 )
 target_include_directories(vkd_fast PUBLIC src)
 target_link_libraries(vkd_fast PUBLIC vkd_core TBB::tbb PRIVATE embree)
@@ -107,6 +108,7 @@ add_executable(vkd_tests
   tests/src/polygon_integral_test.cpp
   tests/src/scene_io_test.cpp
   tests/src/exact_number_test.cpp
+  tests/src/split_visibility_test.cpp
   tests/reference/exact_factor_test.cpp
   tests/reference/visibility_test.cpp
   tests/estimate/density_estimate_test.cpp

@@ -104,6 +104,15 @@ wd = Decimal(w.numerator) / Decimal(w.denominator)
 check('exact rational inputs (0.1, 0.3 as doubles), 40 digits', abs(j['queries'][0]['full'] - wd) <= Decimal('1e-39') * wd,
       '%s vs %s' % (j['queries'][0]['full'], wd))
 
+# --- float-split: the exact algorithm in double, close to exact on a benign case ---
+r = run('factor', p, '--method', 'float-split')
+jf = json.loads(r.stdout) if r.returncode == 0 else None
+je = json.loads(run('factor', p, '--method', 'exact').stdout)
+ok = jf is not None and all(
+    abs(jf['queries'][i][k] - je['queries'][i][k]) <= 1e-12 * je['queries'][i][k] and jf['queries'][i]['failures'] == []
+    for i in range(2) for k in ('full', 'observer'))
+check('float-split within 1e-12 of exact, no failures, on the square-shadow case', ok, r.stderr[-200:])
+
 # --- atomic --out ---
 out = os.path.join(tmp, 'res.json')
 r = run('factor', p, '--out', out)

@@ -8,6 +8,7 @@
 #include "vkd/exact_domains.h"
 #include "fast/estimate_json.h"
 #include "fast/estimator.h"
+#include "fast/float_split.h"
 
 #include <tbb/global_control.h>
 
@@ -99,9 +100,21 @@ int run_factor(const FactorOptions& o) {
       j["queries"].push_back(fast::estimate_json(est->estimate(fs, c.kernel, q.x, c.observer, q.ancestors, qi, set), o.timing));
     }
   } else if (o.method == "float-split") {
-    throw InputError("method 'float-split' is not implemented yet (issue 4: the exact splitting in double precision)");
+    fast::EmbreeScene rays(c.scene.triangles);
+    const fast::FastScene fs{c.scene.triangles, rays};
+    std::size_t failed = 0;
+    for (const auto& q : c.queries) {
+      fast::FloatSplitEstimate r = fast::float_split(fs, c.kernel, q.x, c.observer, q.ancestors);
+      ojson jq = fast::estimate_json(r.estimate, o.timing);
+      jq.erase("samples");
+      jq["pieces"] = r.pieces;
+      jq["failures"] = r.failures;
+      if (!r.failures.empty()) ++failed;
+      j["queries"].push_back(jq);
+    }
+    j["failed_queries"] = failed;
   } else {
-    throw InputError("unknown method '" + o.method + "' (exact, closed-form, mc, mc-stratified, mc-cv)");
+    throw InputError("unknown method '" + o.method + "' (exact, closed-form, float-split, mc, mc-stratified, mc-cv)");
   }
   emit_json(j, o.out);
   return 0;
@@ -113,7 +126,7 @@ Command add_factor(CLI::App& app) {
   auto o = std::make_shared<FactorOptions>();
   auto* sub = app.add_subcommand("factor", "normalization factors of a case's queries, as JSON");
   sub->add_option("case", o->case_path, "case file (JSON)")->required();
-  sub->add_option("--method", o->method, "exact | closed-form | mc | mc-stratified | mc-cv");
+  sub->add_option("--method", o->method, "exact | closed-form | float-split | mc | mc-stratified | mc-cv");
   sub->add_option("--digits", o->digits, "significant digits of exact values (1..50; default 17)")
       ->check(CLI::Range(1, 50));
   sub->add_option("--sides", o->sides, "observer: D(y,x) only; ancestors: also V(y,x,a_j) (default)")

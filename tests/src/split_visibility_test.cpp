@@ -1,0 +1,101 @@
+// The templated splitting algorithm instantiated with exact rationals must reproduce the exact
+// reference (CGAL Boolean operations) exactly, and in double it must agree closely on benign
+// scenes: two independent implementations of the same domains checked against each other.
+#include "vkd/split_visibility.h"
+
+#include <catch2/catch.hpp>
+#include <gmpxx.h>
+
+#include <random>
+
+#include "../test_util.h"
+#include "vkd/case.h"
+#include "vkd/exact_domains.h"
+
+using namespace vkd;
+
+namespace {
+
+SqrtSum exact_value(const SplitDomain<mpq_class>& d, bool area) {
+  SqrtSum s;
+  for (const auto& t : d.terms) {
+    const auto& N = t.frame.N;
+    mpq_class nk = N[t.frame.k] < 0 ? mpq_class(-N[t.frame.k]) : N[t.frame.k];
+    mpq_class c = (area ? t.integral.area : t.integral.kernel * mpq_class(27, 64)) / nk;
+    const mpq_class v[3] = {N[0], N[1], N[2]};
+    if (c > 0) s.add_times_norm(c, v);
+    REQUIRE(c >= 0);
+  }
+  return s;
+}
+
+std::vector<std::size_t> all(const Scene& s) {
+  std::vector<std::size_t> r(s.triangles.size());
+  for (std::size_t i = 0; i < r.size(); ++i) r[i] = i;
+  return r;
+}
+
+void compare(const Scene& s, const KernelBox& k, const Vec3& x, const Vec3& y, const std::vector<Vec3>& anc) {
+  ExactReference ref(s);
+  ExactQueryResult r = ref.query(k, x, y, anc, {});
+  SplitVisibility<mpq_class> split(s.triangles, [&](const Vec3&, const Vec3&) { return all(s); });
+  SplitResult<mpq_class> q = split.query(k, x, y, anc);
+  REQUIRE(exact_value(q.full, false) == r.full.factor);
+  REQUIRE(exact_value(q.full, true) == r.full.area);
+  CAPTURE(r.observer->factor.to_decimal(20), exact_value(*q.observer, false).to_decimal(20));
+  REQUIRE(exact_value(*q.observer, false) == r.observer->factor);
+  REQUIRE(exact_value(*q.observer, true) == r.observer->area);
+  for (std::size_t j = 0; j < anc.size(); ++j) {
+    CAPTURE(j, r.ancestors[j].factor.to_decimal(20), exact_value(q.ancestors[j], false).to_decimal(20));
+    REQUIRE(exact_value(q.ancestors[j], false) == r.ancestors[j].factor);
+    REQUIRE(exact_value(q.ancestors[j], true) == r.ancestors[j].area);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("splitting in rationals equals the CGAL reference exactly: default case", "[split]") {
+  Case c = load_case(std::string(VKD_SOURCE_DIR) + "/cases/default/case.json");
+  for (const auto& q : c.queries) compare(c.scene, c.kernel, q.x, *c.observer, q.ancestors);
+}
+
+TEST_CASE("splitting in rationals equals the CGAL reference exactly: random scenes", "[split]") {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (int it = 0; it < 6; ++it) {
+    Scene s;
+    s.triangles = vkd::test::rect_z(-3, 3, -3, 3, 0);
+    for (int t = 0; t < 8; ++t) {
+      Vec3 c{U(rng) * 0.7, U(rng) * 0.7, 0.2 + (U(rng) + 1)};
+      s.triangles.push_back({c + Vec3{U(rng) * 0.4, U(rng) * 0.4, U(rng) * 0.4}, c + Vec3{U(rng) * 0.4, U(rng) * 0.4, U(rng) * 0.4},
+                             c + Vec3{U(rng) * 0.4, U(rng) * 0.4, U(rng) * 0.4}});
+    }
+    CAPTURE(it);
+    compare(s, {{0.5, 0.5, 0.5}}, {0, 0, 0}, {U(rng), U(rng), 3}, {{U(rng) * 2, U(rng) * 2, 2.5}});
+  }
+}
+
+TEST_CASE("splitting in double agrees with the reference on benign cases", "[split]") {
+  Case c = load_case(std::string(VKD_SOURCE_DIR) + "/cases/default/case.json");
+  ExactReference ref(c.scene);
+  auto all_ids = [&](const Vec3&, const Vec3&) { return all(c.scene); };
+  SplitVisibility<double> split(c.scene.triangles, all_ids);
+  for (const auto& q : c.queries) {
+    ExactQueryResult r = ref.query(c.kernel, q.x, c.observer, q.ancestors, {});
+    SplitResult<double> d = split.query(c.kernel, q.x, c.observer, q.ancestors);
+    auto val = [](const SplitDomain<double>& dom) {
+      double F = 0;
+      for (const auto& t : dom.terms) {
+        const auto& N = t.frame.N;
+        F += t.integral.kernel * (27.0 / 64.0) * std::sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]) / std::fabs(N[t.frame.k]);
+      }
+      return F;
+    };
+    REQUIRE(std::fabs(val(d.full) - r.full.factor.to_double()) < 1e-14);
+    REQUIRE(std::fabs(val(*d.observer) - r.observer->factor.to_double()) < 1e-14);
+    for (std::size_t j = 0; j < q.ancestors.size(); ++j) {
+      CAPTURE(j);
+      REQUIRE(std::fabs(val(d.ancestors[j]) - r.ancestors[j].factor.to_double()) < 1e-14);
+    }
+  }
+}
