@@ -111,6 +111,7 @@ add_executable(vkd_tests
   tests/src/split_visibility_test.cpp
   tests/reference/exact_factor_test.cpp
   tests/reference/visibility_test.cpp
+  tests/reference/shared_scenes_test.cpp
   tests/estimate/density_estimate_test.cpp
   tests/reference/exact_cells_test.cpp
   tests/src/io/vtk_domains_test.cpp
@@ -122,7 +123,14 @@ target_link_libraries(vkd_tests PRIVATE vkd_estimate vkd_reference vkd_vtk vkd_f
 target_compile_definitions(vkd_tests PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                               VKD_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
 include(Catch)
-catch_discover_tests(vkd_tests)
+catch_discover_tests(vkd_tests TEST_SPEC "~[shared]")
+# The shared scenes (Cornell box, Sponza): skipped with the reason when ../shared is absent.
+set(VKD_SHARED "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "shared data folder (scenes/)")
+foreach(scene cornell sponza)
+  add_test(NAME shared_${scene} COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/run_if_shared.sh ${VKD_SHARED}
+           $<TARGET_FILE:vkd_tests> "[${scene}]")
+  set_tests_properties(shared_${scene} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1200)
+endforeach()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME cli_factor COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/tools/cli_test.py $<TARGET_FILE:vkd>)
 add_test(NAME estimators_cli COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/estimators_cli_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})

@@ -488,7 +488,22 @@ bool ExactReference::visible(const Vec3& v, const Vec3& p, const std::vector<std
   for (auto it : ids) {
     std::size_t t = std::size_t(it - impl_->tris.begin());
     if (std::find(exclude.begin(), exclude.end(), t) != exclude.end()) continue;
-    if (impl_->blocks(t, a, b)) return false;
+    if (!impl_->blocks(t, a, b)) continue;
+    // Coplanar neighbours of an excluded triangle (the one an endpoint lies on) do not block
+    // either: an endpoint rounded to double may sit a hair behind their common plane.
+    const IK::Triangle_3& T = impl_->tris[t];
+    bool neighbour = false;
+    for (std::size_t e : exclude) {
+      if (e >= impl_->tris.size()) continue;
+      const IK::Triangle_3& E = impl_->tris[e];
+      if (!E.is_degenerate() && CGAL::orientation(E[0], E[1], E[2], T[0]) == CGAL::COPLANAR &&
+          CGAL::orientation(E[0], E[1], E[2], T[1]) == CGAL::COPLANAR &&
+          CGAL::orientation(E[0], E[1], E[2], T[2]) == CGAL::COPLANAR) {
+        neighbour = true;
+        break;
+      }
+    }
+    if (!neighbour) return false;
   }
   return true;
 }

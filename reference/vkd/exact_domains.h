@@ -77,7 +77,8 @@ class ExactReference {
 
   /// Exact point-to-point visibility: true when the open segment (v, p) crosses no scene
   /// triangle except coplanar ones and those whose plane contains v or p, and except the
-  /// triangles listed in `exclude` (e.g. the triangles the endpoints lie on, by index).
+  /// triangles listed in `exclude` (e.g. the triangles the endpoints lie on, by index) and the
+  /// triangles coplanar with an excluded one (its coplanar neighbours, duplicates included).
   bool visible(const Vec3& v, const Vec3& p, const std::vector<std::size_t>& exclude = {}) const;
 
   /// The factor of the tangent plane of triangle t at x: the whole plane of t clipped to B(x),
