@@ -113,6 +113,36 @@ ok = jf is not None and all(
     for i in range(2) for k in ('full', 'observer'))
 check('float-split within 1e-12 of exact, no failures, on the square-shadow case', ok, r.stderr[-200:])
 
+# --- vkd estimate: inputs and a hand value ---
+est_case = write('est.json', case(observer=[0, 0, 3], queries=[{'x': [0, 0, 0]}]))
+pcsv = write('ph.csv', 'px,py,pz,ax,ay,az,power,tri\n0.25,0,0,0,0,1,1,0\n0,0.25,0,0,0,1,2,1\n')
+r = run('estimate', est_case, '--photons', pcsv)
+ok = r.returncode == 0
+if ok:
+    st = json.loads(r.stdout, parse_float=Decimal)['queries'][0]['stages']
+    # K = (27/64)(1 - 1/4) for both photons, F_t = F(D) = 3/16: E = (81/256)(1 + 2) / (3/16) = 81/16
+    ok = all(st[k]['E'] == Decimal('5.0625') for k in st) and len(st) == 5
+check('estimate: E = 81/16 in every stage on a bare floor', ok, r.stderr[-200:])
+pjson = write('ph.json', {'photons': [{'p': [0.25, 0, 0], 'ancestor': [0, 0, 1], 'power': 1, 'tri': 0},
+                                      {'p': [0, 0.25, 0], 'ancestor': [0, 0, 1], 'power': 2, 'tri': 1}]})
+r2 = run('estimate', est_case, '--photons', pjson)
+
+def no_time(out):
+    qs = json.loads(out)['queries']
+    for q in qs:
+        q.pop('time_s', None)
+    return qs
+
+
+check('estimate: JSON photons give the same numbers as CSV', r2.returncode == 0 and no_time(r2.stdout) == no_time(r.stdout))
+bad('estimate: malformed photon row', ['estimate', est_case, '--photons', write('b1.csv', 'px,py,pz,ax,ay,az,power,tri\n0,0,0,0,0,1,1,0\n0,0,x,0,0,1,1,0\n')], 'b1.csv:3:')
+bad('estimate: photon triangle out of range', ['estimate', est_case, '--photons', write('b2.csv', 'px,py,pz,ax,ay,az,power,tri\n0,0,0,0,0,1,1,7\n')], 'b2.csv:2:')
+bad('estimate: wrong header', ['estimate', est_case, '--photons', write('b3.csv', 'x,y,z\n')], 'b3.csv:1:')
+bad('estimate: NaN power', ['estimate', est_case, '--photons', write('b4.csv', 'px,py,pz,ax,ay,az,power,tri\n0,0,0,0,0,1,nan,0\n')], 'b4.csv:2:')
+bad('estimate: x on no triangle', ['estimate', write('off.json', case(observer=[0, 0, 3], queries=[{'x': [0, 0, 0.5]}])), '--photons', pcsv], 'queries[0]')
+bad('estimate: unknown stage', ['estimate', est_case, '--photons', pcsv, '--stages', 'VO,XX'], 'XX')
+bad('estimate: stages need an observer', ['estimate', write('noobs.json', case()), '--photons', pcsv, '--stages', 'VO'], 'observer')
+
 # --- atomic --out ---
 out = os.path.join(tmp, 'res.json')
 r = run('factor', p, '--out', out)
