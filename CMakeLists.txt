@@ -55,6 +55,10 @@ add_library(vkd_estimate STATIC
   src/estimate/density_estimate.cpp
 )
 target_link_libraries(vkd_estimate PUBLIC vkd_reference vkd_core)
+# Monte Carlo normalization (fast estimators) for vkd estimate / vkd render
+add_library(vkd_mc_normalizer STATIC src/estimate/mc_normalizer.cpp)
+target_link_libraries(vkd_mc_normalizer PUBLIC vkd_estimate vkd_fast)
+target_compile_options(vkd_mc_normalizer PRIVATE -Wall -Wextra)
 
 # --- VTK output: the only code that includes VTK (never together with CGAL) -----------------
 add_library(vkd_vtk STATIC
@@ -85,6 +89,20 @@ add_library(vkd_report STATIC src/report/error_report.cpp)
 target_link_libraries(vkd_report PUBLIC vkd_reference vkd_fast vkd_core)
 target_compile_options(vkd_report PRIVATE -Wall -Wextra)
 
+# --- rendering: photon tracing, stages per pixel, reference images (no CGAL header here) -----
+find_package(ZLIB REQUIRED)
+add_library(vkd_render STATIC
+  src/render/render_case.cpp
+  src/render/light_sampler.cpp
+  src/render/photon_tracer.cpp
+  src/render/image_io.cpp
+  src/render/reference_image.cpp
+  src/render/stage_skips.cpp
+  src/render/renderer.cpp
+)
+target_link_libraries(vkd_render PUBLIC vkd_mc_normalizer vkd_estimate vkd_fast vkd_core TBB::tbb PRIVATE ZLIB::ZLIB)
+target_compile_options(vkd_render PRIVATE -Wall -Wextra)
+
 # --- command-line tool ---------------------------------------------------------------------
 add_executable(vkd
   tools/vkd/main.cpp
@@ -94,9 +112,10 @@ add_executable(vkd
   # --- further subcommands: one line each
   tools/vkd/cmd_check.cpp
   tools/vkd/cmd_report.cpp
+  tools/vkd/cmd_render.cpp
 )
 target_include_directories(vkd PRIVATE tools/vkd)
-target_link_libraries(vkd PRIVATE vkd_estimate vkd_report vkd_reference vkd_vtk vkd_fast vkd_core CLI11::CLI11 TBB::tbb)
+target_link_libraries(vkd PRIVATE vkd_render vkd_mc_normalizer vkd_estimate vkd_report vkd_reference vkd_vtk vkd_fast vkd_core CLI11::CLI11 TBB::tbb)
 set_target_properties(vkd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_definitions(vkd PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 

@@ -47,12 +47,16 @@ DensityEstimator::DensityEstimator(const ExactReference& ref, const Normalizer& 
     : ref_(ref), norm_(norm), k_(k), y_(y), map_(photons) {}
 
 PointEstimate DensityEstimator::estimate(const Vec3& x, const std::vector<Stage>& stages) const {
-  auto t0 = std::chrono::steady_clock::now();
-  PointEstimate pe;
   std::vector<std::size_t> on = ref_.triangles_containing(x);
   if (on.empty()) throw InputError("x = (" + std::to_string(x[0]) + ", " + std::to_string(x[1]) + ", " +
                                    std::to_string(x[2]) + ") lies on no scene triangle");
-  pe.triangle = on.front();
+  return estimate(x, on.front(), stages);
+}
+
+PointEstimate DensityEstimator::estimate(const Vec3& x, std::size_t tri, const std::vector<Stage>& stages) const {
+  auto t0 = std::chrono::steady_clock::now();
+  PointEstimate pe;
+  pe.triangle = tri;
   bool want[5] = {false, false, false, false, false};
   for (Stage s : stages) want[int(s)] = true;
   const bool need_y = want[1] || want[2] || want[3] || want[4];

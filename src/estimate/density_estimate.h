@@ -50,6 +50,9 @@ class DensityEstimator {
                    const std::optional<Vec3>& y, const PhotonMap& photons);
   /// Throws InputError when x lies on no scene triangle, or a stage needs an absent observer.
   PointEstimate estimate(const Vec3& x, const std::vector<Stage>& stages) const;
+  /// The same with x's triangle given (a renderer's hit triangle): x need not lie on it exactly
+  /// (a hit point rounded off a tilted plane); x is used as given everywhere else.
+  PointEstimate estimate(const Vec3& x, std::size_t tri, const std::vector<Stage>& stages) const;
 
  private:
   const ExactReference& ref_;

@@ -46,6 +46,18 @@ void occlusion_filter(const RTCFilterFunctionNArguments* args) {
   }
 }
 
+// Closest-hit filter: only the excluded primitive is rejected.
+struct HitContext {
+  RTCIntersectContext ctx;
+  unsigned exclude;
+};
+
+void intersect_filter(const RTCFilterFunctionNArguments* args) {
+  const auto* q = reinterpret_cast<const HitContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i)
+    if (args->valid[i] == -1 && RTCHitN_primID(args->hit, args->N, i) == q->exclude) args->valid[i] = 0;
+}
+
 void error_callback(void* user, RTCError code, const char* str) {
   auto* last = static_cast<std::string*>(user);
   *last = "Embree error " + std::to_string(int(code)) + ": " + (str ? str : "");
@@ -141,6 +153,40 @@ bool EmbreeScene::visible(const Vec3& v, const Vec3& p, std::size_t exclude) con
   RTCRay r = impl_->ray(v, p);
   rtcOccluded1(impl_->scene, &q.ctx, &r);
   return !(r.tfar < 0);  // Embree sets tfar = -inf on an accepted hit
+}
+
+EmbreeScene::Hit EmbreeScene::intersect(const Vec3& o, const Vec3& d, std::size_t exclude, double tnear) const {
+  HitContext q;
+  rtcInitIntersectContext(&q.ctx);
+  q.ctx.filter = intersect_filter;
+  q.exclude = exclude == kNone ? std::numeric_limits<unsigned>::max() : unsigned(exclude);
+  RTCRayHit rh;
+  const Vec3& off = impl_->offset;
+  rh.ray.org_x = float(o[0] - off[0]);
+  rh.ray.org_y = float(o[1] - off[1]);
+  rh.ray.org_z = float(o[2] - off[2]);
+  rh.ray.dir_x = float(d[0]);
+  rh.ray.dir_y = float(d[1]);
+  rh.ray.dir_z = float(d[2]);
+  rh.ray.tnear = float(tnear);
+  rh.ray.tfar = std::numeric_limits<float>::infinity();
+  rh.ray.time = 0.0f;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->scene, &q.ctx, &rh);
+  Hit h;
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return h;
+  h.tri = rh.hit.primID;
+  const Triangle& T = impl_->tris[h.tri];
+  const Vec3 n = cross(T[1] - T[0], T[2] - T[0]);
+  const double dn = dot(n, d);
+  h.t = dn != 0 ? dot(n, T[0] - o) / dn : double(rh.ray.tfar);
+  if (!(h.t > 0)) h.t = double(rh.ray.tfar);
+  h.p = o + h.t * d;
+  return h;
 }
 
 bool EmbreeScene::occluded_raw(const Vec3& v, const Vec3& p) const {

@@ -42,6 +42,18 @@ class EmbreeScene {
   /// the own triangle and touching triangles then count as hits).
   bool occluded_raw(const Vec3& v, const Vec3& p) const;
 
+  /// A closest hit: the ray parameter t (direction as given, not normalized), the triangle and the
+  /// hit point recomputed in double on the double triangle's plane (Embree's float t only picks
+  /// the triangle).
+  struct Hit {
+    double t = 0;
+    std::size_t tri = kNone;
+    Vec3 p{};
+  };
+  /// Closest hit of the ray o + t d, t in (tnear, inf), triangle `exclude` (the origin's own
+  /// triangle, by index) never hit. tri == kNone when the ray escapes.
+  Hit intersect(const Vec3& o, const Vec3& d, std::size_t exclude = kNone, double tnear = 0) const;
+
   std::size_t size() const;
   static constexpr double kWiden = 1e-4;
 

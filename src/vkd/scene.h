@@ -20,6 +20,7 @@ struct SceneStats {
 /// triangle's index is its position in this order (0-based).
 struct Scene {
   std::vector<Triangle> triangles;
+  std::vector<std::string> groups;  ///< OBJ only: each triangle's group (`g`, else `usemtl`) name; else empty
   SceneStats stats;
   std::vector<std::string> warnings;
 };

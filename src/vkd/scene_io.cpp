@@ -59,6 +59,8 @@ Scene load_obj(const std::string& path) {
   std::string line;
   long lineno = 0;
   std::set<std::string> ignored;
+  std::string group;  // the current `g` (or `usemtl` when no `g` was seen) name, for materials
+  bool seen_g = false;
   while (std::getline(in, line)) {
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -96,6 +98,11 @@ Scene load_obj(const std::string& path) {
       if (poly.size() < 3) throw input_error(path, lineno, "face with fewer than three vertices");
       ++s.stats.faces;
       fan(s, poly);
+      s.groups.resize(s.triangles.size(), group);
+    } else if (kw == "g" || (kw == "usemtl" && !seen_g)) {
+      if (kw == "g") seen_g = true;
+      std::string name;
+      group = (ls >> name) ? name : std::string();
     } else if (kw == "vt" || kw == "vn" || kw == "g" || kw == "o" || kw == "s" || kw == "usemtl" ||
                kw == "mtllib" || kw == "vp") {
       // not geometry

@@ -3,6 +3,7 @@
 
 #include "command.h"
 #include "estimate/density_estimate.h"
+#include "estimate/mc_normalizer.h"
 #include "vkd/error.h"
 
 namespace vkd::cli {
@@ -14,6 +15,8 @@ struct EstimateOptions {
   std::string stages = "none,VO,VONO,VONOVA,VONOVANA";
   std::string normalize = "exact";
   std::string out;
+  int samples = 512;
+  std::uint64_t seed = 0;
 };
 
 int run_estimate(const EstimateOptions& o) {
@@ -26,8 +29,10 @@ int run_estimate(const EstimateOptions& o) {
   if (o.normalize == "exact")
     norm = std::make_unique<ExactNormalizer>(ref);
   // --- further normalizers ---------------------------------------------------------------------
+  else if (o.normalize == "mc" || o.normalize == "mc-cv")
+    norm = std::make_unique<McNormalizer>(ref, o.normalize, o.samples, o.seed);
   else
-    throw InputError("unknown normalization '" + o.normalize + "' (exact)");
+    throw InputError("unknown normalization '" + o.normalize + "' (exact, mc, mc-cv)");
   DensityEstimator est(ref, *norm, c.kernel, c.observer, map);
   ojson j;
   j["method"] = "estimate";
@@ -73,7 +78,9 @@ Command add_estimate(CLI::App& app) {
   sub->add_option("case", o->case_path, "case file (JSON); each query's x lies on a scene triangle")->required();
   sub->add_option("--photons", o->photons_path, "photons: CSV px,py,pz,ax,ay,az,power,tri or JSON")->required();
   sub->add_option("--stages", o->stages, "comma-separated: none,VO,VONO,VONOVA,VONOVANA (default all)");
-  sub->add_option("--normalize", o->normalize, "exact (default)");
+  sub->add_option("--normalize", o->normalize, "exact (default) | mc | mc-cv (Monte Carlo factors, E_stderr)");
+  sub->add_option("--samples", o->samples, "Monte Carlo samples per factor (mc, mc-cv; default 512)");
+  sub->add_option("--seed", o->seed, "Monte Carlo seed (default 0)");
   sub->add_option("--out", o->out, "write the JSON to this file (atomically) instead of stdout");
   return {sub, [o] { return run_estimate(*o); }};
 }

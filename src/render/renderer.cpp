@@ -1,0 +1,231 @@
+#include "render/renderer.h"
+
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "estimate/mc_normalizer.h"
+#include "fast/embree_scene.h"
+#include "render/camera.h"
+#include "render/photon_tracer.h"
+#include "render/stage_skips.h"
+#include "render/surface_point.h"
+#include "vkd/atomic_file.h"
+#include "vkd/error.h"
+
+namespace vkd::render {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+template <class F>
+void for_pixels(long n, F f) {
+  tbb::parallel_for(tbb::blocked_range<long>(0, n, 4), [&](const tbb::blocked_range<long>& r) {
+    for (long i = r.begin(); i < r.end(); ++i) f(i);
+  });
+}
+
+void box_of(const Vec3& x, const KernelBox& k, Vec3& lo, Vec3& hi) {
+  for (int m = 0; m < 3; ++m) {
+    lo[m] = std::nextafter(x[m] - k.h[m], -HUGE_VAL);
+    hi[m] = std::nextafter(x[m] + k.h[m], HUGE_VAL);
+  }
+}
+
+}  // namespace
+
+RenderResult render(const Case& c, const RenderCase& rc, const RenderSettings& s) {
+  if (s.photons < 1) throw InputError("--photons must be >= 1");
+  if (s.iterations < 1) throw InputError("--iterations must be >= 1");
+  const auto& tris = c.scene.triangles;
+  const Camera& cam = rc.camera;
+  const Vec3 y = cam.position;
+  const long npix = long(cam.width) * cam.height;
+  fast::EmbreeScene rays(tris);
+  ExactReference ref(c.scene);
+  RenderResult res;
+
+  // Primary rays.
+  std::vector<SurfacePoint> sp(static_cast<std::size_t>(npix));
+  for_pixels(npix, [&](long i) {
+    const Vec3 d = camera_direction(cam, int(i % cam.width), int(i / cam.width));
+    fast::EmbreeScene::Hit h = rays.intersect(y, d);
+    if (h.tri == fast::EmbreeScene::kNone) return;
+    SurfacePoint& p = sp[std::size_t(i)];
+    p.hit = true;
+    p.tri = h.tri;
+    p.x = snap_to_plane(tris[h.tri], h.p);
+    p.n = facing_normal(tris[h.tri], -1.0 * d);
+  });
+  res.hit.assign(std::size_t(npix), 0);
+  res.mask.assign(std::size_t(npix), 0);
+  for (long i = 0; i < npix; ++i) {
+    if (!sp[std::size_t(i)].hit) continue;
+    res.hit[std::size_t(i)] = 1;
+    ++res.hit_pixels;
+    Vec3 lo, hi;
+    box_of(sp[std::size_t(i)].x, c.kernel, lo, hi);
+    if (near_other_surface(tris, sp[std::size_t(i)].tri, lo, hi)) res.mask[std::size_t(i)] = 1, ++res.mask_pixels;
+  }
+
+  // Reference.
+  const LightSampler lights(tris, rc);
+  std::string kind = s.reference;
+  if (kind == "auto") kind = (s.light == LightMode::Direct && rc.areas.empty()) ? "analytic" : "path";
+  if (kind == "analytic" && (s.light != LightMode::Direct || !rc.areas.empty()))
+    throw InputError("--reference analytic needs point lights only and --light direct");
+  if (kind != "analytic" && kind != "path" && kind != "none") throw InputError("unknown reference '" + kind + "' (auto, analytic, path, none)");
+  res.reference_kind = kind;
+  res.reference = Image(cam.width, cam.height);
+  auto t0 = Clock::now();
+  if (kind != "none")
+    for_pixels(npix, [&](long i) {
+      const SurfacePoint& p = sp[std::size_t(i)];
+      if (!p.hit) return;
+      const double E = kind == "analytic" ? analytic_direct_irradiance(ref, rc, p)
+                                          : path_traced_irradiance(tris, rays, rc, lights, p, s.light,
+                                                                   s.reference_samples, s.seed, std::uint64_t(i));
+      res.reference.v[std::size_t(i)] = rc.albedo[p.tri] / M_PI * E;
+    });
+  res.reference_time_s = since(t0);
+
+  // Normalizer.
+  std::unique_ptr<Normalizer> norm;
+  if (s.normalize == "exact") norm = std::make_unique<ExactNormalizer>(ref);
+  else norm = std::make_unique<McNormalizer>(ref, s.normalize, s.mc_samples, s.seed);
+  ReuseNormalizer reuse(*norm, tris);
+
+  for (Stage st : s.stages) {
+    StageImage si;
+    si.stage = st;
+    si.image = Image(cam.width, cam.height);
+    res.stages.push_back(std::move(si));
+  }
+  res.emitted = lights.total_power();
+  double h2 = 1;  // (h_i / h_1)^2
+  for (int it = 1; it <= s.iterations; ++it) {
+    if (it > 1) h2 *= (it - 1 + s.alpha) / double(it);
+    const double hs = std::sqrt(h2);
+    res.h_per_pass.push_back(hs);
+    KernelBox k{{hs * c.kernel.h[0], hs * c.kernel.h[1], hs * c.kernel.h[2]}};
+    TraceSettings ts;
+    ts.paths = s.photons;
+    ts.seed = s.seed;
+    ts.iteration = std::uint64_t(it - 1);
+    if (s.light == LightMode::Direct) ts.max_bounces = 0, ts.max_depth = 0;
+    if (s.light == LightMode::Indirect) ts.min_depth = 1;
+    auto tt = Clock::now();
+    TraceResult tr = trace_photons(tris, rays, rc, ts);
+    res.trace_time_s += since(tt);
+    res.photons_stored += long(tr.photons.size());
+    PhotonMap map(std::move(tr.photons));
+    DensityEstimator est(ref, *norm, k, y, map);
+    DensityEstimator est_reuse(ref, reuse, k, y, map);
+    // Per pixel: is the box empty, is the view of B(x) free of occluders (auto only).
+    std::vector<char> empty(std::size_t(npix), 0), view_free(std::size_t(npix), 0);
+    if (s.auto_skip)
+      for_pixels(npix, [&](long i) {
+        const SurfacePoint& p = sp[std::size_t(i)];
+        if (!p.hit) return;
+        Vec3 lo, hi;
+        box_of(p.x, k, lo, hi);
+        empty[std::size_t(i)] = map.in_box(lo, hi).empty();
+        Vec3 vlo = lo, vhi = hi;
+        for (int m = 0; m < 3; ++m) {
+          vlo[m] = std::nextafter(std::min(lo[m], y[m]), -HUGE_VAL);
+          vhi[m] = std::nextafter(std::max(hi[m], y[m]), HUGE_VAL);
+        }
+        view_free[std::size_t(i)] = only_coplanar_in(tris, p.tri, vlo, vhi, y, lo, hi);
+      });
+    for (StageImage& si : res.stages) {
+      const long reused0 = reuse.reused, total0 = reuse.total;
+      std::atomic<long> sk_empty{0}, sk_view{0};
+      auto ts0 = Clock::now();
+      for_pixels(npix, [&](long i) {
+        const SurfacePoint& p = sp[std::size_t(i)];
+        if (!p.hit) return;
+        double E = 0;
+        if (s.auto_skip && empty[std::size_t(i)]) {
+          ++sk_empty;
+        } else if (s.auto_skip && si.stage == Stage::VO && view_free[std::size_t(i)]) {
+          ++sk_view;
+          E = est.estimate(p.x, p.tri, {Stage::None}).stages[0]->E;
+        } else {
+          const DensityEstimator& e = (s.auto_skip && si.stage == Stage::VONOVANA) ? est_reuse : est;
+          E = e.estimate(p.x, p.tri, {si.stage}).stages[std::size_t(si.stage)]->E;
+        }
+        si.image.v[std::size_t(i)] += rc.albedo[p.tri] / M_PI * E / s.iterations;
+      });
+      si.time_s += since(ts0);
+      si.skipped_empty += sk_empty;
+      si.skipped_view += sk_view;
+      si.ancestors_reused += reuse.reused - reused0;
+      si.ancestors_total += reuse.total - total0;
+      std::cerr << "vkd render: pass " << it << "/" << s.iterations << " " << kStageNames[std::size_t(si.stage)]
+                << ": " << since(ts0) << " s\n";
+    }
+  }
+  // Errors against the reference.
+  if (kind != "none")
+    for (StageImage& si : res.stages) {
+      double se = 0, sb = 0, sem = 0, sbm = 0;
+      for (long i = 0; i < npix; ++i) {
+        if (!res.hit[std::size_t(i)]) continue;
+        const double d = si.image.v[std::size_t(i)] - res.reference.v[std::size_t(i)];
+        se += d * d, sb += d;
+        if (res.mask[std::size_t(i)]) sem += d * d, sbm += d;
+      }
+      const double n = double(std::max<long>(res.hit_pixels, 1)), nm = double(std::max<long>(res.mask_pixels, 1));
+      si.rmse = std::sqrt(se / n), si.bias = sb / n;
+      si.rmse_mask = std::sqrt(sem / nm), si.bias_mask = sbm / nm;
+    }
+  return res;
+}
+
+void write_render_outputs(const std::string& dir, const RenderResult& r) {
+  std::filesystem::create_directories(dir);
+  double mean = 0;
+  for (std::size_t i = 0; i < r.reference.v.size(); ++i)
+    if (r.hit[i]) mean += r.reference.v[i];
+  mean /= double(std::max<long>(r.hit_pixels, 1));
+  if (!(mean > 0)) {  // no reference: scale by the first stage
+    for (std::size_t i = 0; !r.stages.empty() && i < r.stages[0].image.v.size(); ++i) mean += r.stages[0].image.v[i];
+    mean /= double(std::max<long>(r.hit_pixels, 1));
+  }
+  const double exposure = mean > 0 ? 1 / (2 * mean) : 1, scale = 0.5 * mean;
+  if (r.reference_kind != "none") {
+    write_pfm(dir + "/reference.pfm", r.reference);
+    write_png_tonemapped(dir + "/reference.png", r.reference, exposure);
+  }
+  std::ostringstream csv;
+  csv.precision(9);
+  csv << "stage,rmse,mean_signed_error,rmse_mask,mean_signed_error_mask,pixels,mask_pixels,time_s,time_rel_none,"
+         "skipped_empty_box,skipped_vo_free_view,ancestor_factors_reused,ancestor_factors\n";
+  double t_none = 0;
+  for (const auto& s : r.stages)
+    if (s.stage == Stage::None) t_none = s.time_s;
+  for (const auto& s : r.stages) {
+    const std::string name = kStageNames[std::size_t(s.stage)];
+    write_pfm(dir + "/" + name + ".pfm", s.image);
+    write_png_tonemapped(dir + "/" + name + ".png", s.image, exposure);
+    if (r.reference_kind != "none") write_png_difference(dir + "/" + name + "-diff.png", s.image, r.reference, scale);
+    csv << name << ",";
+    if (r.reference_kind != "none")
+      csv << s.rmse << "," << s.bias << "," << s.rmse_mask << "," << s.bias_mask;
+    else
+      csv << ",,,";
+    csv << "," << r.hit_pixels << "," << r.mask_pixels << "," << s.time_s << ",";
+    if (t_none > 0) csv << s.time_s / t_none;
+    csv << "," << s.skipped_empty << "," << s.skipped_view << "," << s.ancestors_reused << "," << s.ancestors_total << "\n";
+  }
+  write_file_atomic(dir + "/stages.csv", csv.str());
+}
+
+}  // namespace vkd::render

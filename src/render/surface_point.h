@@ -1,0 +1,31 @@
+// surface_point.h: hit points put back on their triangle's plane where that is exact, and the
+// normal facing a given side. Shared by the photon tracer, the camera and the reference.
+#pragma once
+#include "vkd/geometry.h"
+
+namespace vkd::render {
+
+/// Index m when all three vertices of T share coordinate m exactly (an axis-aligned plane), else -1.
+inline int axis_plane(const Triangle& T) {
+  for (int m = 0; m < 3; ++m)
+    if (T[0][m] == T[1][m] && T[1][m] == T[2][m]) return m;
+  return -1;
+}
+
+/// p with its coordinate normal to T's plane set to the plane's value when T is axis-aligned, so
+/// that the point lies on T exactly (the exact estimator finds x's triangle by exact containment).
+inline Vec3 snap_to_plane(const Triangle& T, Vec3 p) {
+  const int m = axis_plane(T);
+  if (m >= 0) p[m] = T[0][m];
+  return p;
+}
+
+/// The unit normal of T on the side the direction `toward` points to (two-sided surfaces).
+inline Vec3 facing_normal(const Triangle& T, const Vec3& toward) {
+  Vec3 n = cross(T[1] - T[0], T[2] - T[0]);
+  const double l = std::sqrt(dot(n, n));
+  n = (1.0 / l) * n;
+  return dot(n, toward) < 0 ? -1.0 * n : n;
+}
+
+}  // namespace vkd::render

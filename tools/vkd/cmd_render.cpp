@@ -1,0 +1,82 @@
+// vkd render CASE.json --out DIR: photon tracing, the paper's stages per pixel, progressive photon
+// mapping and images against a reference (src/render/renderer.h).
+#include <tbb/global_control.h>
+
+#include <iostream>
+#include <memory>
+
+#include "command.h"
+#include "render/renderer.h"
+#include "vkd/error.h"
+
+namespace vkd::cli {
+
+namespace {
+
+struct RenderOptions {
+  std::string case_path, out;
+  std::string stages = "none,VO,VONO,VONOVA,VONOVANA";
+  std::string normalize = "mc-cv", light = "all", reference = "auto";
+  long photons = 20000;
+  int iterations = 1, samples = 512, reference_samples = 256, threads = 0;
+  std::uint64_t seed = 0;
+  std::vector<int> resolution;
+};
+
+int run_render(const RenderOptions& o) {
+  std::unique_ptr<tbb::global_control> threads;
+  if (o.threads > 0)
+    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
+  Case c = load_case(o.case_path);
+  print_warnings(c);
+  render::RenderCase rc = render::load_render_case(c);
+  if (!o.resolution.empty()) {
+    if (o.resolution.size() != 2 || o.resolution[0] < 1 || o.resolution[1] < 1 || o.resolution[0] > 8192 || o.resolution[1] > 8192)
+      throw InputError("--resolution needs W H in [1, 8192]");
+    rc.camera.width = o.resolution[0], rc.camera.height = o.resolution[1];
+  }
+  render::RenderSettings s;
+  if (o.stages == "auto") s.auto_skip = true;
+  else s.stages = parse_stages(o.stages);
+  if (o.normalize != "exact" && o.normalize != "mc" && o.normalize != "mc-cv")
+    throw InputError("unknown normalization '" + o.normalize + "' (exact, mc, mc-cv)");
+  s.normalize = o.normalize;
+  s.mc_samples = o.samples;
+  s.photons = o.photons;
+  s.iterations = o.iterations;
+  s.seed = o.seed;
+  s.reference = o.reference;
+  s.reference_samples = o.reference_samples;
+  if (o.light == "all") s.light = render::LightMode::All;
+  else if (o.light == "direct") s.light = render::LightMode::Direct;
+  else if (o.light == "indirect") s.light = render::LightMode::Indirect;
+  else throw InputError("unknown --light '" + o.light + "' (all, direct, indirect)");
+  render::RenderResult r = render::render(c, rc, s);
+  render::write_render_outputs(o.out, r);
+  std::cerr << "vkd render: " << r.photons_stored << " photons stored, reference (" << r.reference_kind << ") "
+            << r.reference_time_s << " s, tracing " << r.trace_time_s << " s; " << o.out << "/stages.csv\n";
+  return 0;
+}
+
+}  // namespace
+
+Command add_render(CLI::App& app) {
+  auto o = std::make_shared<RenderOptions>();
+  auto* sub = app.add_subcommand("render", "photon mapping with visible kernel domains, stage by stage, against a reference");
+  sub->add_option("case", o->case_path, "case file (JSON) with optional lights, materials, camera")->required();
+  sub->add_option("--out", o->out, "output folder (PFM, PNG, stages.csv)")->required();
+  sub->add_option("--stages", o->stages, "comma-separated none,VO,VONO,VONOVA,VONOVANA, or auto (all, provable skips)");
+  sub->add_option("--normalize", o->normalize, "exact | mc | mc-cv (default mc-cv)");
+  sub->add_option("--samples", o->samples, "Monte Carlo samples per factor (mc, mc-cv; default 512)");
+  sub->add_option("--photons", o->photons, "light paths per pass (default 20000)");
+  sub->add_option("--iterations", o->iterations, "progressive passes (default 1), alpha = 2/3");
+  sub->add_option("--seed", o->seed, "seed (default 0)");
+  sub->add_option("--light", o->light, "all | direct | indirect: which photons and which reference light (default all)");
+  sub->add_option("--reference", o->reference, "auto | analytic | path | none (auto: analytic for point lights with --light direct)");
+  sub->add_option("--reference-samples", o->reference_samples, "path tracer paths per pixel (default 256)");
+  sub->add_option("--resolution", o->resolution, "W H: overrides the case camera's resolution")->expected(2);
+  sub->add_option("--threads", o->threads, "worker threads (default: all cores); images do not depend on it");
+  return {sub, [o] { return run_render(*o); }};
+}
+
+}  // namespace vkd::cli
