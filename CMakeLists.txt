@@ -132,8 +132,9 @@ add_executable(vkd_tests
   tests/src/io/vtk_domains_test.cpp
   tests/fast/estimator_test.cpp
   tests/check/result_check_test.cpp
+  tests/render/photon_tracer_test.cpp
 )
-target_link_libraries(vkd_tests PRIVATE vkd_estimate vkd_reference vkd_vtk vkd_fast vkd_core Catch2::Catch2WithMain
+target_link_libraries(vkd_tests PRIVATE vkd_render vkd_estimate vkd_reference vkd_vtk vkd_fast vkd_core Catch2::Catch2WithMain
                       VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_compile_definitions(vkd_tests PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                               VKD_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
@@ -149,4 +150,11 @@ foreach(mode integrals screenshot)
            COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/paraview_domains_test.py ${mode} $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR}
                    ${CMAKE_BINARY_DIR}/paraview_domains_${mode})
   set_tests_properties(paraview_domains_${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endforeach()
+# vkd render: small renders against independent references (closed form, path tracer)
+foreach(mode leak analytic auto threads errors)
+  add_test(NAME render_${mode}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/tools/render_cli_test.py ${mode} $<TARGET_FILE:vkd>
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/render_${mode})
+  set_tests_properties(render_${mode} PROPERTIES TIMEOUT 300)
 endforeach()

@@ -2,6 +2,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -199,7 +200,14 @@ void write_render_outputs(const std::string& dir, const RenderResult& r) {
     for (std::size_t i = 0; !r.stages.empty() && i < r.stages[0].image.v.size(); ++i) mean += r.stages[0].image.v[i];
     mean /= double(std::max<long>(r.hit_pixels, 1));
   }
-  const double exposure = mean > 0 ? 1 / (2 * mean) : 1, scale = 0.5 * mean;
+  // Exposure: the 95th percentile of the reference (else of the first stage) maps to white.
+  std::vector<double> vals;
+  const Image& base = r.reference_kind != "none" || r.stages.empty() ? r.reference : r.stages[0].image;
+  for (std::size_t i = 0; i < base.v.size(); ++i)
+    if (r.hit[i]) vals.push_back(base.v[i]);
+  std::sort(vals.begin(), vals.end());
+  const double p95 = vals.empty() ? 0 : vals[std::size_t(0.95 * double(vals.size() - 1))];
+  const double exposure = p95 > 0 ? 1 / p95 : 1, scale = 0.5 * mean;
   if (r.reference_kind != "none") {
     write_pfm(dir + "/reference.pfm", r.reference);
     write_png_tonemapped(dir + "/reference.png", r.reference, exposure);

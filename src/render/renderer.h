@@ -54,7 +54,7 @@ struct RenderResult {
 RenderResult render(const Case& c, const RenderCase& rc, const RenderSettings& s);
 
 /// Writes reference.{pfm,png}, STAGE.{pfm,png}, STAGE-diff.png and stages.csv into `dir` (created),
-/// every file atomically. Exposure 1 / (2 mean reference radiance); difference scale: half the mean
+/// every file atomically. Exposure: the reference's 95th percentile maps to white; difference scale: half the mean
 /// reference radiance over hit pixels (the same for every stage).
 void write_render_outputs(const std::string& dir, const RenderResult& r);
 

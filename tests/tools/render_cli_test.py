@@ -1,0 +1,120 @@
+#!/usr/bin/env python3
+"""ctest checks of `vkd render` on small renders (stdlib only).
+
+Modes:
+  leak      cases/half, all light, exact normalization, path-traced reference: the error near
+            occluding walls (stages.csv rmse_mask, the leak region) drops by at least half from
+            none to VONOVA.
+  analytic  cases/half with --light direct: the reference is the closed form (point light, exact
+            visibility); RMSE does not increase from one stage to the next.
+  auto      --stages auto gives the same PFM bytes as the full stages, and reports skips.
+  threads   the same images (PFM bytes) with --threads 1 and --threads 2, for mc-cv and exact.
+  errors    bad options exit 2 and write nothing.
+Usage: render_cli_test.py MODE VKD SOURCE_DIR WORK_DIR"""
+import csv
+import os
+import shutil
+import subprocess
+import sys
+
+STAGES = ["none", "VO", "VONO", "VONOVA", "VONOVANA"]
+
+
+def run(vkd, args, expect=0):
+    p = subprocess.run([vkd, "render"] + args, capture_output=True, text=True)
+    if p.returncode != expect:
+        sys.exit(f"FAIL: vkd render {' '.join(args)} exited {p.returncode} (expected {expect}):\n{p.stderr}")
+    return p
+
+
+def table(out):
+    with open(os.path.join(out, "stages.csv")) as f:
+        return {r["stage"]: r for r in csv.DictReader(f)}
+
+
+def same_bytes(a, b, stages):
+    for s in stages:
+        with open(os.path.join(a, s + ".pfm"), "rb") as f, open(os.path.join(b, s + ".pfm"), "rb") as g:
+            if f.read() != g.read():
+                sys.exit(f"FAIL: {s}.pfm differs between {a} and {b}")
+
+
+def main():
+    mode, vkd, src, work = sys.argv[1:5]
+    half = os.path.join(src, "cases", "half", "case.json")
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    small = ["--resolution", "16", "12"]
+    if mode == "leak":
+        out = os.path.join(work, "leak")
+        run(vkd, [half, "--out", out, "--normalize", "exact", "--stages", "none,VONOVA", "--photons", "20000",
+                  "--reference-samples", "256"] + small)
+        t = table(out)
+        none, va = float(t["none"]["rmse_mask"]), float(t["VONOVA"]["rmse_mask"])
+        print(f"leak region RMSE: none {none:.5g}, VONOVA {va:.5g} (ratio {va / none:.3f}); "
+              f"mask pixels {t['none']['mask_pixels']}")
+        if int(t["none"]["mask_pixels"]) < 10:
+            sys.exit("FAIL: the leak mask is nearly empty: the test would prove nothing")
+        if not va <= 0.5 * none:
+            sys.exit("FAIL: the leak region's error did not drop by half from none to VONOVA")
+        # the leak is an overestimate: none's mean signed error near walls is positive and large
+        if not float(t["none"]["mean_signed_error_mask"]) > 2 * abs(float(t["VONOVA"]["mean_signed_error_mask"])):
+            sys.exit("FAIL: none does not overestimate near the wall as a leak does")
+    elif mode == "analytic":
+        out = os.path.join(work, "analytic")
+        run(vkd, [half, "--out", out, "--normalize", "exact", "--light", "direct", "--reference", "analytic",
+                  "--photons", "40000"] + small)
+        t = table(out)
+        r = [float(t[s]["rmse"]) for s in STAGES]
+        print("RMSE per stage against the closed form:", dict(zip(STAGES, r)))
+        for a, b, sa, sb in zip(r, r[1:], STAGES, STAGES[1:]):
+            if not b <= a * (1 + 1e-12):
+                sys.exit(f"FAIL: RMSE increased from {sa} ({a}) to {sb} ({b})")
+        if not r[-1] < 0.7 * r[0]:
+            sys.exit("FAIL: the stages do not reduce the error on the analytic case")
+    elif mode == "auto":
+        for light in ("direct", "all"):
+            full, auto = os.path.join(work, "full-" + light), os.path.join(work, "auto-" + light)
+            common = [half, "--normalize", "exact", "--light", light, "--photons", "4000", "--reference", "none",
+                      "--resolution", "12", "9"]
+            run(vkd, common + ["--out", full])
+            run(vkd, common + ["--out", auto, "--stages", "auto"])
+            same_bytes(full, auto, STAGES)
+            t = table(auto)
+            skips = {s: (t[s]["skipped_empty_box"], t[s]["skipped_vo_free_view"], t[s]["ancestor_factors_reused"],
+                         t[s]["ancestor_factors"]) for s in STAGES}
+            print(light, "auto == full, skips (empty box, VO free view, NA reused / total):", skips)
+            if light == "direct" and int(t["VONOVANA"]["ancestor_factors_reused"]) == 0:
+                sys.exit("FAIL: no ancestor factor was reused on the direct-light half case (the skip never ran)")
+    elif mode == "threads":
+        for norm in ("mc-cv", "exact"):
+            outs = []
+            for th in ("1", "2"):
+                out = os.path.join(work, f"{norm}-t{th}")
+                run(vkd, [half, "--out", out, "--normalize", norm, "--photons", "4000", "--reference-samples", "16",
+                          "--iterations", "2", "--threads", th, "--resolution", "10", "8"])
+                outs.append(out)
+            same_bytes(outs[0], outs[1], STAGES + ["reference"])
+            print(norm, ": identical images with 1 and 2 threads")
+        # a different seed changes the image (the check above can fail)
+        out = os.path.join(work, "seed1")
+        run(vkd, [half, "--out", out, "--normalize", "mc-cv", "--photons", "4000", "--reference-samples", "16",
+                  "--iterations", "2", "--seed", "1", "--resolution", "10", "8"])
+        with open(os.path.join(out, "none.pfm"), "rb") as f, open(os.path.join(work, "mc-cv-t1", "none.pfm"), "rb") as g:
+            if f.read() == g.read():
+                sys.exit("FAIL: seed 1 gives the same image as seed 0")
+    elif mode == "errors":
+        out = os.path.join(work, "bad")
+        for bad in (["--stages", "VX"], ["--normalize", "nope"], ["--photons", "0"], ["--light", "x"],
+                    ["--reference", "analytic"], ["--resolution", "0", "4"]):
+            p = run(vkd, [half, "--out", out] + bad, expect=2)
+            if os.path.exists(out):
+                sys.exit(f"FAIL: {bad} wrote {out}")
+            print("exit 2:", bad, "->", p.stderr.strip().splitlines()[-1])
+    else:
+        sys.exit("unknown mode " + mode)
+    print("PASS", mode)
+
+
+if __name__ == "__main__":
+    main()
