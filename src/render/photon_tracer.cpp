@@ -41,7 +41,7 @@ TraceResult trace_photons(const std::vector<Triangle>& tris, const fast::EmbreeS
           break;
         }
         const Triangle& T = tris[h.tri];
-        const Vec3 p = snap_to_plane(T, h.p);
+        const Vec3 p = settle_on(T, h.p, -1.0 * d);
         paths[std::size_t(i)].push_back({{p, o, power, h.tri}, k});
         const double rho = rc.albedo[h.tri];
         const double q = std::min(rho, 0.9);

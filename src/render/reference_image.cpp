@@ -69,7 +69,7 @@ double path_traced_irradiance(const std::vector<Triangle>& tris, const fast::Emb
         const double rho = rc.albedo[h.tri];
         w *= rho;
         if (!(w > 0)) break;
-        z = snap_to_plane(tris[h.tri], h.p);
+        z = settle_on(tris[h.tri], h.p, -1.0 * d);
         n = facing_normal(tris[h.tri], -1.0 * d);
         tri = h.tri;
         E += w * direct(rays, rc, lights, z, n, tri, u(b + 2), u(b + 3), u(b + 4));

@@ -62,7 +62,7 @@ RenderResult render(const Case& c, const RenderCase& rc, const RenderSettings& s
     SurfacePoint& p = sp[std::size_t(i)];
     p.hit = true;
     p.tri = h.tri;
-    p.x = snap_to_plane(tris[h.tri], h.p);
+    p.x = settle_on(tris[h.tri], h.p, -1.0 * d);
     p.n = facing_normal(tris[h.tri], -1.0 * d);
   });
   res.hit.assign(std::size_t(npix), 0);

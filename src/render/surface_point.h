@@ -1,6 +1,9 @@
 // surface_point.h: hit points put back on their triangle's plane where that is exact, and the
 // normal facing a given side. Shared by the photon tracer, the camera and the reference.
 #pragma once
+#include <algorithm>
+#include <cmath>
+
 #include "vkd/geometry.h"
 
 namespace vkd::render {
@@ -18,6 +21,20 @@ inline Vec3 snap_to_plane(const Triangle& T, Vec3 p) {
   const int m = axis_plane(T);
   if (m >= 0) p[m] = T[0][m];
   return p;
+}
+
+/// The unit normal of T on the side the direction `toward` points to (two-sided surfaces).
+inline Vec3 facing_normal(const Triangle& T, const Vec3& toward);
+
+/// A hit point made consistent with the exact visibility contract: on an axis-aligned triangle,
+/// put on its plane exactly (snap_to_plane); on a tilted one, where the plane holds almost no
+/// double point, moved by 1e-9 of max(|p|, 1) along the normal to the side `toward` (the side the
+/// ray came from), so that rounding never puts it behind its own plane, where a coplanar neighbour
+/// or a duplicated face (the Cornell box has two) would block every segment leaving it.
+inline Vec3 settle_on(const Triangle& T, const Vec3& p, const Vec3& toward) {
+  if (axis_plane(T) >= 0) return snap_to_plane(T, p);
+  const double s = 1e-9 * std::max({std::fabs(p[0]), std::fabs(p[1]), std::fabs(p[2]), 1.0});
+  return p + s * facing_normal(T, toward);
 }
 
 /// The unit normal of T on the side the direction `toward` points to (two-sided surfaces).
