@@ -21,6 +21,7 @@ TraceResult trace_photons(const std::vector<Triangle>& tris, const fast::EmbreeS
   TraceResult res;
   res.emitted = lights.total_power();
   const double p0 = res.emitted / double(s.paths);
+  const double tnear = bounce_tnear(tris);
   struct Vertex {
     Photon ph;
     int depth;
@@ -35,7 +36,7 @@ TraceResult trace_photons(const std::vector<Triangle>& tris, const fast::EmbreeS
       std::size_t exclude = e.tri;
       double power = p0;
       for (int k = 0; k <= s.max_bounces; ++k) {
-        fast::EmbreeScene::Hit h = rays.intersect(o, d, exclude);
+        fast::EmbreeScene::Hit h = rays.intersect(o, d, exclude, k == 0 ? 0.0 : tnear);
         if (h.tri == fast::EmbreeScene::kNone) {
           escaped[std::size_t(i)] = 1;
           break;

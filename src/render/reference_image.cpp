@@ -53,6 +53,7 @@ double path_traced_irradiance(const std::vector<Triangle>& tris, const fast::Emb
                               std::uint64_t seed, std::uint64_t pixel) {
   if (!s.hit) return 0;
   double sum = 0;
+  const double tnear = bounce_tnear(tris);
   for (int j = 0; j < samples; ++j) {
     auto u = [&](int d) { return fast::uniform01(seed ^ 0x7265666572656e63ull, pixel, std::uint64_t(j), std::uint64_t(d)); };
     double E = 0;
@@ -64,7 +65,7 @@ double path_traced_irradiance(const std::vector<Triangle>& tris, const fast::Emb
       for (int k = 0; k < 256; ++k) {
         const int b = 8 + 8 * k;
         const Vec3 d = cosine_direction(n, u(b), u(b + 1));
-        fast::EmbreeScene::Hit h = rays.intersect(z, d, tri);
+        fast::EmbreeScene::Hit h = rays.intersect(z, d, tri, tnear);
         if (h.tri == fast::EmbreeScene::kNone) break;
         const double rho = rc.albedo[h.tri];
         w *= rho;

@@ -3,6 +3,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "vkd/geometry.h"
 
@@ -25,6 +26,19 @@ inline Vec3 snap_to_plane(const Triangle& T, Vec3 p) {
 
 /// The unit normal of T on the side the direction `toward` points to (two-sided surfaces).
 inline Vec3 facing_normal(const Triangle& T, const Vec3& toward);
+
+/// tnear of rays leaving a surface (unit directions): 1e-6 of the scene's bounding-box diagonal,
+/// far above Embree's float rounding of the origin (~1e-7 of the coordinates), so that a bounce
+/// never hits a coplanar neighbour or a duplicated face at t ~ 0 (the own triangle is excluded by
+/// index as well). Light that would travel less than this far is lost (measured: none in the tests).
+inline double bounce_tnear(const std::vector<Triangle>& tris) {
+  Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (const auto& t : tris)
+    for (const auto& p : t)
+      for (int m = 0; m < 3; ++m) lo[m] = std::min(lo[m], p[m]), hi[m] = std::max(hi[m], p[m]);
+  const Vec3 d = hi - lo;
+  return 1e-6 * std::sqrt(dot(d, d));
+}
 
 /// A hit point made consistent with the exact visibility contract: on an axis-aligned triangle,
 /// put on its plane exactly (snap_to_plane); on a tilted one, where the plane holds almost no
