@@ -131,13 +131,13 @@ RenderCase load_render_case(const Case& c) {
   Camera& cam = rc.camera;
   const double diag = std::sqrt(dot(hi - lo, hi - lo));
   cam.look_at = centre;
-  bool have_pos = false;
+  bool have_pos = false, have_up = false;
   if (j.contains("camera")) {
     const json& jc = j["camera"];
     if (!jc.is_object()) r.fail("camera", "expected an object");
     if (jc.contains("position")) cam.position = r.pt(jc["position"], "camera.position"), have_pos = true;
     if (jc.contains("look_at")) cam.look_at = r.pt(jc["look_at"], "camera.look_at");
-    if (jc.contains("up")) cam.up = r.pt(jc["up"], "camera.up");
+    if (jc.contains("up")) cam.up = r.pt(jc["up"], "camera.up"), have_up = true;
     if (jc.contains("fov")) cam.fov_deg = r.num(jc["fov"], "camera.fov");
     if (jc.contains("resolution")) {
       const json& res = jc["resolution"];
@@ -154,7 +154,11 @@ RenderCase load_render_case(const Case& c) {
     r.fail("camera.resolution", "must lie in [1, 8192]");
   const Vec3 f = cam.look_at - cam.position;
   if (!(dot(f, f) > 0)) r.fail("camera.look_at", "equals the camera position");
-  const Vec3 s = cross(f, cam.up);
+  Vec3 s = cross(f, cam.up);
+  if (!(dot(s, s) > 0) && !have_up) {  // looking straight along the default z up: y up instead
+    cam.up = {0, 1, 0};
+    s = cross(f, cam.up);
+  }
   if (!(dot(s, s) > 0)) r.fail("camera.up", "parallel to the view direction");
   return rc;
 }

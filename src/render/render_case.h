@@ -44,7 +44,7 @@ struct RenderCase {
 ///   "camera": {"position": [..], "look_at": [..], "up": [..], "fov": deg, "resolution": [w, h]}
 /// Defaults: no lights: one point light of 100 W at the centre of the scene's bounding box pushed
 /// to 90% of its height; albedo 0.5; camera at the observer (else 1.5 bounding-box diagonals from
-/// the centre, along -y and up), looking at the centre, z up, 60 degrees, 32 x 24. When both the
+/// the centre, along -y and up), looking at the centre, z up (y up when looking straight along z), 60 degrees, 32 x 24. When both the
 /// camera position and the observer are given they must be equal. Throws InputError naming the key.
 RenderCase load_render_case(const Case& c);
 
