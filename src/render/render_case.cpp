@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <set>
 
 #include "vkd/error.h"
 
@@ -161,6 +163,39 @@ RenderCase load_render_case(const Case& c) {
   }
   if (!(dot(s, s) > 0)) r.fail("camera.up", "parallel to the view direction");
   return rc;
+}
+
+std::size_t drop_duplicated_triangles(Case& c, RenderCase& rc) {
+  const auto& T = c.scene.triangles;
+  std::map<std::array<Vec3, 3>, std::size_t> first;  // sorted vertex set -> new index
+  std::vector<std::size_t> new_index(T.size());
+  Scene out;
+  out.stats = c.scene.stats;
+  out.warnings = c.scene.warnings;
+  std::vector<double> albedo;
+  for (std::size_t t = 0; t < T.size(); ++t) {
+    std::array<Vec3, 3> key = T[t];
+    std::sort(key.begin(), key.end());
+    auto it = first.find(key);
+    if (it != first.end()) {
+      new_index[t] = it->second;
+      continue;
+    }
+    first[key] = new_index[t] = out.triangles.size();
+    out.triangles.push_back(T[t]);
+    if (!c.scene.groups.empty()) out.groups.push_back(c.scene.groups[t]);
+    albedo.push_back(rc.albedo[t]);
+  }
+  const std::size_t dropped = T.size() - out.triangles.size();
+  std::vector<AreaLight> areas;
+  std::set<std::size_t> lit;
+  for (const AreaLight& a : rc.areas)
+    if (lit.insert(new_index[a.triangle]).second) areas.push_back({new_index[a.triangle], a.radiance});
+  out.stats.duplicated = 0;
+  c.scene = std::move(out);
+  rc.albedo = std::move(albedo);
+  rc.areas = std::move(areas);
+  return dropped;
 }
 
 }  // namespace vkd::render

@@ -48,4 +48,10 @@ struct RenderCase {
 /// camera position and the observer are given they must be equal. Throws InputError naming the key.
 RenderCase load_render_case(const Case& c);
 
+/// Removes every triangle with the same vertex set as an earlier one from c.scene (and its group),
+/// renumbering rc's albedos and area lights (an area light on a dropped copy moves to the kept
+/// one, once). A duplicated face counts twice in every factor while photons and camera rays land
+/// on one copy only, halving the estimate there (the Cornell box has two). Returns the count.
+std::size_t drop_duplicated_triangles(Case& c, RenderCase& rc);
+
 }  // namespace vkd::render

@@ -21,6 +21,7 @@ struct RenderOptions {
   int iterations = 1, samples = 512, reference_samples = 256, threads = 0;
   std::uint64_t seed = 0;
   std::vector<int> resolution;
+  bool keep_duplicates = false;
 };
 
 int run_render(const RenderOptions& o) {
@@ -30,6 +31,10 @@ int run_render(const RenderOptions& o) {
   Case c = load_case(o.case_path);
   print_warnings(c);
   render::RenderCase rc = render::load_render_case(c);
+  if (!o.keep_duplicates)
+    if (std::size_t n = render::drop_duplicated_triangles(c, rc))
+      std::cerr << "vkd render: dropped " << n << " duplicated triangles (same vertex set as an earlier one; "
+                << "--keep-duplicates keeps them)\n";
   if (!o.resolution.empty()) {
     if (o.resolution.size() != 2 || o.resolution[0] < 1 || o.resolution[1] < 1 || o.resolution[0] > 8192 || o.resolution[1] > 8192)
       throw InputError("--resolution needs W H in [1, 8192]");
@@ -75,6 +80,7 @@ Command add_render(CLI::App& app) {
   sub->add_option("--reference", o->reference, "auto | analytic | path | none (auto: analytic for point lights with --light direct)");
   sub->add_option("--reference-samples", o->reference_samples, "path tracer paths per pixel (default 256)");
   sub->add_option("--resolution", o->resolution, "W H: overrides the case camera's resolution")->expected(2);
+  sub->add_flag("--keep-duplicates", o->keep_duplicates, "keep triangles that repeat an earlier one (they count twice in factors)");
   sub->add_option("--threads", o->threads, "worker threads (default: all cores); images do not depend on it");
   return {sub, [o] { return run_render(*o); }};
 }
