@@ -133,6 +133,7 @@ add_executable(vkd_tests
   tests/fast/estimator_test.cpp
   tests/check/result_check_test.cpp
   tests/render/photon_tracer_test.cpp
+  tests/render/render_case_test.cpp
   tests/estimate/mc_normalizer_test.cpp
 )
 target_link_libraries(vkd_tests PRIVATE vkd_render vkd_estimate vkd_reference vkd_vtk vkd_fast vkd_core Catch2::Catch2WithMain
