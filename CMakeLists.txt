@@ -154,7 +154,7 @@ foreach(mode integrals screenshot)
   set_tests_properties(paraview_domains_${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endforeach()
 # vkd render: small renders against independent references (closed form, path tracer)
-foreach(mode leak analytic auto threads errors)
+foreach(mode leak analytic auto threads errors estimate)
   add_test(NAME render_${mode}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/tools/render_cli_test.py ${mode} $<TARGET_FILE:vkd>
                    ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/render_${mode})

@@ -10,6 +10,8 @@ Modes:
   auto      --stages auto gives the same PFM bytes as the full stages, and reports skips.
   threads   the same images (PFM bytes) with --threads 1 and --threads 2, for mc-cv and exact.
   errors    bad options exit 2 and write nothing.
+  estimate  `vkd estimate --normalize mc|mc-cv`: E_stderr is reported, none and VO (F_t, no
+            visibility) equal the exact run, the other stages lie within 5 stderr of it.
 Usage: render_cli_test.py MODE VKD SOURCE_DIR WORK_DIR"""
 import csv
 import os
@@ -111,6 +113,41 @@ def main():
             if os.path.exists(out):
                 sys.exit(f"FAIL: {bad} wrote {out}")
             print("exit 2:", bad, "->", p.stderr.strip().splitlines()[-1])
+    elif mode == "estimate":
+        import json
+        case = os.path.join(src, "cases", "occlusion", "case.json")
+        ph = os.path.join(work, "photons.csv")
+        with open(ph, "w") as f:
+            f.write("px,py,pz,ax,ay,az,power,tri\n")
+            for i in range(9):
+                for j in range(9):
+                    f.write(f"{-0.4 + 0.1 * i},{-0.4 + 0.1 * j},0,{0.1 * i - 0.3},0.1,3,{1 + 0.1 * j},0\n")
+
+        def est(norm):
+            p = subprocess.run([vkd, "estimate", case, "--photons", ph, "--normalize", norm], capture_output=True, text=True)
+            if p.returncode != 0:
+                sys.exit(f"FAIL: vkd estimate --normalize {norm}: {p.stderr}")
+            return json.loads(p.stdout)["queries"]
+        ex = est("exact")
+        stochastic = 0
+        for norm in ("mc", "mc-cv"):
+            mc = est(norm)
+            for q, (a, b) in enumerate(zip(ex, mc)):
+                for s in STAGES:
+                    ea, eb = a["stages"][s]["E"], b["stages"][s]["E"]
+                    se = b["stages"][s]["E_stderr"]
+                    if s in ("none", "VO"):
+                        if ea != eb or se != 0:
+                            sys.exit(f"FAIL: {norm} query {q} {s}: {eb} (se {se}) != exact {ea}")
+                    elif se > 0:
+                        stochastic += 1
+                        if abs(ea - eb) > 5 * se:
+                            sys.exit(f"FAIL: {norm} query {q} {s}: {eb} +- {se} vs exact {ea}")
+                    elif abs(ea - eb) > 1e-9 * max(abs(ea), 1e-300):
+                        sys.exit(f"FAIL: {norm} query {q} {s}: {eb} with zero stderr vs exact {ea}")
+                    print(norm, q, s, "exact", ea, norm, eb, "+-", se)
+        if stochastic == 0:
+            sys.exit("FAIL: no stochastic estimate: the occlusion case should make some")
     else:
         sys.exit("unknown mode " + mode)
     print("PASS", mode)
