@@ -32,7 +32,7 @@ struct TraceResult {
 /// Emission: a light is chosen with probability proportional to its power (point: P; area: pi Le A);
 /// point lights emit uniformly over the sphere, area lights uniformly over the triangle and
 /// cosine-weighted on the side of the geometric normal; every path starts with emitted / paths.
-/// At a hit on triangle t a photon is recorded with its ancestor (the previous vertex: the light
+/// At a hit on triangle t a photon is recorded with its incident direction and its ancestor (the previous vertex: the light
 /// sample point for depth 0), then the path survives with q = min(albedo_t, 0.9), its power
 /// multiplied by albedo_t / q, and continues in a cosine-weighted direction on the side it came from.
 /// Expected power at bounce k in a closed box of albedo rho: emitted rho^k.

@@ -9,11 +9,14 @@
 namespace vkd {
 
 /// A stored photon: position p (scene units), ancestor (the previous vertex of its light path),
-/// power (watts) and the index of the scene triangle it lies on (0-based, after fan triangulation).
+/// power (watts) and the index of the scene triangle it lies on (0-based, after fan triangulation);
+/// `incident`: the unit direction it travelled in when it arrived (set by vkd render's tracer; zero
+/// for photons read from a file, where it is p - ancestor up to length).
 struct Photon {
   Vec3 p{}, ancestor{};
   double power = 0;
   std::size_t tri = 0;
+  Vec3 incident{};
 };
 
 /// Reads photons from CSV (header `px,py,pz,ax,ay,az,power,tri`) or JSON

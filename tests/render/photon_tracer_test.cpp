@@ -84,6 +84,11 @@ TEST_CASE("direct photons have the light as ancestor, later ones the previous hi
   REQUIRE(r.photons.size() == r.depth.size());
   for (std::size_t i = 0; i < r.photons.size(); ++i) {
     const Photon& p = r.photons[i];
+    // the incident direction is the unit vector from the ancestor to p
+    const Vec3 d = p.p - p.ancestor;
+    const double l = std::sqrt(dot(d, d));
+    CHECK(std::sqrt(dot(p.incident, p.incident)) == Approx(1).epsilon(1e-12));
+    for (int m = 0; m < 3; ++m) CHECK(p.incident[m] == Approx(d[m] / l).margin(1e-6));
     if (r.depth[i] == 0) CHECK(p.ancestor == rc.points[0].position);
     else {
       REQUIRE(i > 0);
