@@ -77,9 +77,13 @@ def main():
         os.makedirs(d, exist_ok=True)
         path = os.path.join(d, "case.json")
         tmp = path + ".tmp"
+        tris = case["scene"]["triangles"]
+        case["scene"]["triangles"] = "@TRIS@"
+        text = json.dumps(case, indent=1)
+        text = text.replace('"@TRIS@"', "[\n  " + ",\n  ".join(json.dumps(t) for t in tris) + "\n ]")
+        case["scene"]["triangles"] = tris
         with open(tmp, "w") as f:
-            json.dump(case, f, indent=1)
-            f.write("\n")
+            f.write(text + "\n")
         os.replace(tmp, path)
         print(path)
 
