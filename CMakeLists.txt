@@ -55,6 +55,10 @@ add_library(vkd_estimate STATIC
   src/estimate/density_estimate.cpp
 )
 target_link_libraries(vkd_estimate PUBLIC vkd_reference vkd_core)
+# Monte Carlo normalization (fast estimators) for vkd estimate / vkd render
+add_library(vkd_mc_normalizer STATIC src/estimate/mc_normalizer.cpp)
+target_link_libraries(vkd_mc_normalizer PUBLIC vkd_estimate vkd_fast)
+target_compile_options(vkd_mc_normalizer PRIVATE -Wall -Wextra)
 
 # --- VTK output: the only code that includes VTK (never together with CGAL) -----------------
 add_library(vkd_vtk STATIC
@@ -87,6 +91,20 @@ add_library(vkd_report STATIC src/report/error_report.cpp)
 target_link_libraries(vkd_report PUBLIC vkd_reference vkd_fast vkd_core)
 target_compile_options(vkd_report PRIVATE -Wall -Wextra)
 
+# --- rendering: photon tracing, stages per pixel, reference images (no CGAL header here) -----
+find_package(ZLIB REQUIRED)
+add_library(vkd_render STATIC
+  src/render/render_case.cpp
+  src/render/light_sampler.cpp
+  src/render/photon_tracer.cpp
+  src/render/image_io.cpp
+  src/render/reference_image.cpp
+  src/render/stage_skips.cpp
+  src/render/renderer.cpp
+)
+target_link_libraries(vkd_render PUBLIC vkd_mc_normalizer vkd_estimate vkd_fast vkd_core TBB::tbb PRIVATE ZLIB::ZLIB)
+target_compile_options(vkd_render PRIVATE -Wall -Wextra)
+
 # --- command-line tool ---------------------------------------------------------------------
 add_executable(vkd
   tools/vkd/main.cpp
@@ -96,9 +114,10 @@ add_executable(vkd
   # --- further subcommands: one line each
   tools/vkd/cmd_check.cpp
   tools/vkd/cmd_report.cpp
+  tools/vkd/cmd_render.cpp
 )
 target_include_directories(vkd PRIVATE tools/vkd)
-target_link_libraries(vkd PRIVATE vkd_estimate vkd_report vkd_reference vkd_vtk vkd_fast vkd_core CLI11::CLI11 TBB::tbb)
+target_link_libraries(vkd PRIVATE vkd_render vkd_mc_normalizer vkd_estimate vkd_report vkd_reference vkd_vtk vkd_fast vkd_core CLI11::CLI11 TBB::tbb)
 set_target_properties(vkd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_definitions(vkd PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
@@ -117,8 +136,11 @@ add_executable(vkd_tests
   tests/src/io/vtk_domains_test.cpp
   tests/fast/estimator_test.cpp
   tests/check/result_check_test.cpp
+  tests/render/photon_tracer_test.cpp
+  tests/render/render_case_test.cpp
+  tests/estimate/mc_normalizer_test.cpp
 )
-target_link_libraries(vkd_tests PRIVATE vkd_estimate vkd_reference vkd_vtk vkd_fast vkd_core Catch2::Catch2WithMain
+target_link_libraries(vkd_tests PRIVATE vkd_render vkd_estimate vkd_reference vkd_vtk vkd_fast vkd_core Catch2::Catch2WithMain
                       VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_compile_definitions(vkd_tests PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                               VKD_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
@@ -147,3 +169,11 @@ endforeach()
 add_executable(vkd_bench tools/bench/vkd_bench.cpp)
 target_link_libraries(vkd_bench PRIVATE vkd_reference vkd_fast vkd_core TBB::tbb)
 set_target_properties(vkd_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# vkd render: small renders against independent references (closed form, path tracer)
+foreach(mode leak analytic auto threads errors estimate)
+  add_test(NAME render_${mode}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/tools/render_cli_test.py ${mode} $<TARGET_FILE:vkd>
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/render_${mode})
+  set_tests_properties(render_${mode} PROPERTIES TIMEOUT 300)
+endforeach()

@@ -78,6 +78,8 @@ Scene load_obj(const std::string& path) {
   std::vector<std::string_view> tok;
   long lineno = 0;
   std::set<std::string> ignored;
+  std::string group;  // the current `g` (or `usemtl` when no `g` was seen) name, for materials
+  bool seen_g = false;
   std::size_t pos = 0;
   while (pos < text.size()) {
     std::size_t end = text.find('\n', pos);
@@ -118,8 +120,12 @@ Scene load_obj(const std::string& path) {
       if (poly.size() < 3) throw input_error(path, lineno, "face with fewer than three vertices");
       ++s.stats.faces;
       fan(s, poly);
-    } else if (kw == "vt" || kw == "vn" || kw == "g" || kw == "o" || kw == "s" || kw == "usemtl" ||
-               kw == "mtllib" || kw == "vp") {
+      s.groups.resize(s.triangles.size(), group);
+    } else if (kw == "g" || (kw == "usemtl" && !seen_g)) {
+      if (kw == "g") seen_g = true;
+      group = tok.size() > 1 ? std::string(tok[1]) : std::string();
+    } else if (kw == "vt" || kw == "vn" || kw == "o" || kw == "s" || kw == "usemtl" || kw == "mtllib" ||
+               kw == "vp") {
       // not geometry
     } else {
       ignored.insert(std::string(kw));
