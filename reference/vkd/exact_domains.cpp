@@ -216,6 +216,19 @@ QRing from_cgal(const Polygon2& p) {
   return r;
 }
 
+// The box B(x) in exact rationals: centre, corners and inverse half-widths.
+struct ExactBox {
+  Q3 x, lo, hi, invh;
+  ExactBox(const KernelBox& k, const Vec3& xd) : x(q3(xd)) {
+    for (int m = 0; m < 3; ++m) {
+      Q h(k.h[m]);
+      lo[m] = x[m] - h;
+      hi[m] = x[m] + h;
+      invh[m] = 1 / h;
+    }
+  }
+};
+
 // A receiver: one scene triangle clipped to the box, in its plane frame.
 struct Receiver {
   std::size_t t = 0;
@@ -527,13 +540,8 @@ SqrtSum ExactReference::tangent_factor(const KernelBox& k, const Vec3& xd, std::
   QTri tr = impl_->qtri(t);
   SqrtSum zero;
   if (!f.init(tr)) return zero;
-  Q3 x = q3(xd), lo, hi, invh;
-  for (int m = 0; m < 3; ++m) {
-    Q h(k.h[m]);
-    lo[m] = x[m] - h;
-    hi[m] = x[m] + h;
-    invh[m] = 1 / h;
-  }
+  const ExactBox box(k, xd);
+  const Q3 &x = box.x, &lo = box.lo, &hi = box.hi, &invh = box.invh;
   // The plane's part inside the box projects into the box's rectangle on axes i, j.
   QRing ring = {{lo[f.i], lo[f.j]}, {hi[f.i], lo[f.j]}, {hi[f.i], hi[f.j]}, {lo[f.i], hi[f.j]}};
   for (const auto& hp : f.box_halfplanes(lo, hi)) {
@@ -552,13 +560,8 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
                                        const ExactOptions& opt) const {
   auto t0 = std::chrono::steady_clock::now();
   ExactQueryResult res;
-  Q3 x = q3(xd), lo, hi, invh;
-  for (int m = 0; m < 3; ++m) {
-    Q h(k.h[m]);
-    lo[m] = x[m] - h;
-    hi[m] = x[m] + h;
-    invh[m] = 1 / h;
-  }
+  const ExactBox box(k, xd);
+  const Q3 &x = box.x, &lo = box.lo, &hi = box.hi, &invh = box.invh;
   const std::vector<Receiver> rs = impl_->receivers(lo, hi);
   for (const auto& r : rs) impl_->integrate(r.frame, {r.ring}, x, invh, r.t, opt.keep_pieces, res.full);
 

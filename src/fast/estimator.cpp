@@ -18,6 +18,17 @@ std::vector<ClippedPiece> box_pieces(const FastScene& s, const KernelBox& k, con
   return clipped_pieces(s.triangles, k, x, &cand, integrate);
 }
 
+void fill_visible_factors(QueryEstimate& e, std::size_t M, const std::function<Value(std::size_t)>& value,
+                          const std::function<double(std::size_t)>& area) {
+  if (M <= 1) return;
+  e.observer = value(1);
+  e.area_observer = area(M + 1);
+  for (std::size_t j = 2; j < M; ++j) {
+    e.ancestors.push_back(value(j));
+    e.area_ancestors.push_back(area(M + j));
+  }
+}
+
 std::vector<std::string> estimator_names() { return {"mc", "mc-stratified", "mc-cv"}; }
 
 }  // namespace vkd::fast

@@ -4,6 +4,7 @@
 // the number of threads (counter-based random numbers, reductions in a fixed order).
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -50,6 +51,12 @@ struct FastScene {
 /// The scene's triangles clipped to B(x) (closed form per piece), candidates from the BVH.
 /// `integrate` false: polygons and areas only (factor left 0).
 std::vector<ClippedPiece> box_pieces(const FastScene& s, const KernelBox& k, const Vec3& x, bool integrate = true);
+
+/// Fills the observer and ancestor entries of `e` from per-column values: column 1 is the
+/// observer, columns 2..M-1 the ancestors, and the areas are in columns M+1..2M-1 (the layout of
+/// VisibilityIntegrand); M <= 1 means no observer.
+void fill_visible_factors(QueryEstimate& e, std::size_t M, const std::function<Value(std::size_t)>& value,
+                          const std::function<double(std::size_t)>& area);
 
 class Estimator {
  public:

@@ -63,14 +63,7 @@ class McCv : public Estimator {
     auto area = [&](std::size_t col) {
       return area_unsampled + A * mean_se(0, n, [&](std::size_t i) { return tab.at(i, col); }).mean;
     };
-    if (M > 1) {
-      e.observer = value(1);
-      e.area_observer = area(M + 1);
-      for (std::size_t j = 2; j < M; ++j) {
-        e.ancestors.push_back(value(j));
-        e.area_ancestors.push_back(area(M + j));
-      }
-    }
+    fill_visible_factors(e, M, value, area);
     e.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return e;
   }

@@ -63,14 +63,7 @@ class McStratified : public Estimator {
     };
     auto area = [&](std::size_t col) { return A * mean_se(0, R, [&](std::size_t r) { return replicate_mean(r, col); }).mean; };
     e.full = value(0);
-    if (M > 1) {
-      e.observer = value(1);
-      e.area_observer = area(M + 1);
-      for (std::size_t j = 2; j < M; ++j) {
-        e.ancestors.push_back(value(j));
-        e.area_ancestors.push_back(area(M + j));
-      }
-    }
+    fill_visible_factors(e, M, value, area);
     e.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return e;
   }

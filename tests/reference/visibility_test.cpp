@@ -6,6 +6,7 @@
 #include <random>
 
 #include "../test_util.h"
+#include "brute_force.h"
 #include "vkd/exact_domains.h"
 
 using namespace vkd;
@@ -160,61 +161,12 @@ TEST_CASE("statistical cross-check against brute force on a random scene", "[vis
   ExactReference ref(s);
   const KernelBox k{{0.5, 0.5, 0.5}};
   const Vec3 x{0, 0, 0}, y{-1.5, 0.4, 2.5}, a{1.2, -0.7, 1.8};
-  ExactOptions opt;
-  opt.keep_pieces = true;
-  auto r = ref.query(k, x, y, {a}, {}, opt);
-  // sampling tables over the clipped pieces (convex polygons, fanned)
-  struct Tri {
-    Vec3 p0, p1, p2;
-    std::size_t t;
-    double area;
-  };
-  std::vector<Tri> fan;
-  double A = 0;
-  for (const auto& piece : r.full.pieces) {
-    const auto& ring = piece.rings[0];
-    for (std::size_t i = 1; i + 1 < ring.size(); ++i) {
-      Vec3 n = cross(ring[i] - ring[0], ring[i + 1] - ring[0]);
-      double ar = 0.5 * std::sqrt(dot(n, n));
-      fan.push_back({ring[0], ring[i], ring[i + 1], piece.triangle, ar});
-      A += ar;
-    }
-  }
-  REQUIRE(std::fabs(A - r.full.area.to_double()) < 1e-12);
-  std::discrete_distribution<std::size_t> pick(fan.size(), 0, 1, [&](double) { return 0.0; });
-  {
-    std::vector<double> w;
-    for (auto& f : fan) w.push_back(f.area);
-    pick = std::discrete_distribution<std::size_t>(w.begin(), w.end());
-  }
-  std::uniform_real_distribution<double> U01(0, 1);
-  const int N = 20000;
-  double so = 0, so2 = 0, sa = 0, sa2 = 0;
-  for (int i = 0; i < N; ++i) {
-    const Tri& f = fan[pick(rng)];
-    double u = U01(rng), v = U01(rng);
-    if (u + v > 1) {
-      u = 1 - u;
-      v = 1 - v;
-    }
-    Vec3 p = f.p0 + u * (f.p1 - f.p0) + v * (f.p2 - f.p0);
-    double K = kernel_value(k, x, p);
-    bool vy = ref.visible(y, p, {f.t});
-    bool va = vy && ref.visible(a, p, {f.t});
-    double wo = A * K * vy, wa = A * K * va;
-    so += wo;
-    so2 += wo * wo;
-    sa += wa;
-    sa2 += wa * wa;
-  }
-  auto check = [&](double s1, double s2, double exact) {
-    double mean = s1 / N, var = (s2 / N - mean * mean) / (N - 1);
-    double z = (mean - exact) / std::sqrt(var);
-    CAPTURE(mean, exact, std::sqrt(var), z);
-    REQUIRE(std::fabs(z) < 4);
-  };
+  auto r = ref.query(k, x, y, {a}, {});
   REQUIRE(r.observer->factor.to_double() < r.full.factor.to_double() * 0.95);  // occlusion present
   REQUIRE(r.ancestors[0].factor.to_double() < r.observer->factor.to_double());
-  check(so, so2, r.observer->factor.to_double());
-  check(sa, sa2, r.ancestors[0].factor.to_double());
+  auto bf = vkd::test::brute_force(ref, k, x, y, {a}, 20000, 1234);
+  CAPTURE(bf.observer, bf.observer_se, r.observer->factor.to_double());
+  REQUIRE(std::fabs(vkd::test::zscore(bf.observer, bf.observer_se, r.observer->factor.to_double())) < 4);
+  CAPTURE(bf.ancestors[0], bf.ancestors_se[0], r.ancestors[0].factor.to_double());
+  REQUIRE(std::fabs(vkd::test::zscore(bf.ancestors[0], bf.ancestors_se[0], r.ancestors[0].factor.to_double())) < 4);
 }
