@@ -85,6 +85,11 @@ add_library(vkd_report STATIC src/report/error_report.cpp)
 target_link_libraries(vkd_report PUBLIC vkd_reference vkd_fast vkd_core)
 target_compile_options(vkd_report PRIVATE -Wall -Wextra)
 
+# --- stability report on stiff cases (exact + closed-form + fast) ----------------------------
+add_library(vkd_stability STATIC src/stability/stability.cpp)
+target_link_libraries(vkd_stability PUBLIC vkd_reference vkd_fast vkd_core)
+target_compile_options(vkd_stability PRIVATE -Wall -Wextra)
+
 # --- command-line tool ---------------------------------------------------------------------
 add_executable(vkd
   tools/vkd/main.cpp
@@ -94,9 +99,10 @@ add_executable(vkd
   # --- further subcommands: one line each
   tools/vkd/cmd_check.cpp
   tools/vkd/cmd_report.cpp
+  tools/vkd/cmd_stability.cpp
 )
 target_include_directories(vkd PRIVATE tools/vkd)
-target_link_libraries(vkd PRIVATE vkd_estimate vkd_report vkd_reference vkd_vtk vkd_fast vkd_core CLI11::CLI11 TBB::tbb)
+target_link_libraries(vkd PRIVATE vkd_estimate vkd_report vkd_stability vkd_reference vkd_vtk vkd_fast vkd_core CLI11::CLI11 TBB::tbb)
 set_target_properties(vkd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_definitions(vkd PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
@@ -113,6 +119,7 @@ add_executable(vkd_tests
   tests/src/io/vtk_domains_test.cpp
   tests/fast/estimator_test.cpp
   tests/check/result_check_test.cpp
+  tests/stiff/stiff_cases_test.cpp
 )
 target_link_libraries(vkd_tests PRIVATE vkd_estimate vkd_reference vkd_vtk vkd_fast vkd_core Catch2::Catch2WithMain
                       VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
@@ -131,3 +138,17 @@ foreach(mode integrals screenshot)
                    ${CMAKE_BINARY_DIR}/paraview_domains_${mode})
   set_tests_properties(paraview_domains_${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endforeach()
+
+# --- stiff cases, fuzzing, sanitizers (issue 6) ---------------------------------------------
+# libFuzzer targets: configure a separate tree with clang (tools/fuzz does it), never the main one.
+option(VKD_FUZZ "build the libFuzzer targets (needs clang; see tools/fuzz)" OFF)
+if(VKD_FUZZ)
+  foreach(t case_json obj exact)
+    add_executable(fuzz_${t} tests/fuzz/fuzz_${t}.cpp)
+    target_link_libraries(fuzz_${t} PRIVATE vkd_reference vkd_core)
+    target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+    target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()
+add_test(NAME stiff_cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/tools/stiff_cli_test.py $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
+set_tests_properties(stiff_cli PROPERTIES TIMEOUT 900)

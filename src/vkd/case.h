@@ -15,15 +15,26 @@ struct PhotonProbe {
   Vec3 p{}, ancestor{};
 };
 
+/// A factor's expected exact value, given in the case file ("expect"): the sum of terms
+/// coef * sqrt(radicand), both rational numbers written "p/q" (strings, so no digit is lost).
+/// `factor` is "full", "observer" or "ancestors" (then `index` is the ancestor's position).
+struct Expectation {
+  std::string factor;
+  int index = -1;
+  std::vector<std::pair<std::string, std::string>> terms;  ///< (coef, radicand)
+};
+
 /// One estimation point x with the ancestor positions a_j whose V(y, x, a_j) factors are wanted.
 struct Query {
   Vec3 x{};
   std::vector<Vec3> ancestors;
   std::vector<PhotonProbe> photons;
+  std::vector<Expectation> expect;  ///< closed forms known for this query (tests, vkd stability)
 };
 
 struct Case {
   std::string path;  ///< the case file, for messages
+  std::string note;  ///< the case's one-line "note" (what it stresses), may be empty
   Scene scene;
   KernelBox kernel;
   std::optional<Vec3> observer;
@@ -35,5 +46,7 @@ struct Case {
 /// key path for bad values): malformed JSON, a missing or bad scene, h <= 0 or not finite, a query
 /// without x, non-finite numbers, ancestors or photons without an observer. Unknown keys are warned.
 Case load_case(const std::string& path);
+/// The same from the text of a case file; `path` names it in messages and anchors relative mesh paths.
+Case parse_case(const std::string& text, const std::string& path);
 
 }  // namespace vkd

@@ -1,6 +1,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -38,6 +39,52 @@ struct Reader {
   }
 };
 
+/// A rational "p/q" or "p" with decimal integers, q > 0 (what mpq_class reads).
+bool is_rational(const std::string& s) {
+  std::size_t i = 0, n = s.size();
+  if (i < n && s[i] == '-') ++i;
+  std::size_t d0 = i;
+  while (i < n && std::isdigit((unsigned char)s[i])) ++i;
+  if (i == d0) return false;
+  if (i == n) return true;
+  if (s[i++] != '/') return false;
+  std::size_t d1 = i;
+  bool nonzero = false;
+  while (i < n && std::isdigit((unsigned char)s[i])) nonzero |= s[i++] != '0';
+  return i == n && i > d1 && nonzero;
+}
+
+/// "expect": {"full": V, "observer": V, "ancestors": [V or null, ...]}; V is "p/q" or [["p/q", "r"], ...].
+void read_expect(const Reader& r, const json& e, const std::string& w, Query& qu) {
+  if (!e.is_object()) r.fail(w, "expected an object {\"full\", \"observer\", \"ancestors\"}");
+  r.known(e, w, {"full", "observer", "ancestors"});
+  auto value = [&](const json& v, const std::string& where, const std::string& factor, int index) {
+    if (v.is_null()) return;
+    Expectation x{factor, index, {}};
+    if (v.is_string()) {
+      x.terms.push_back({v.get<std::string>(), "1"});
+    } else if (v.is_array()) {
+      for (std::size_t t = 0; t < v.size(); ++t)
+        if (v[t].is_array() && v[t].size() == 2 && v[t][0].is_string() && v[t][1].is_string())
+          x.terms.push_back({v[t][0].get<std::string>(), v[t][1].get<std::string>()});
+        else
+          r.fail(where + "[" + std::to_string(t) + "]", "expected [\"p/q\", \"radicand p/q\"]");
+    } else {
+      r.fail(where, "expected \"p/q\" or [[\"p/q\", \"r\"], ...]");
+    }
+    for (const auto& [c, rad] : x.terms)
+      if (!is_rational(c) || !is_rational(rad) || rad[0] == '-') r.fail(where, "malformed rational '" + c + "' or radicand '" + rad + "'");
+    qu.expect.push_back(std::move(x));
+  };
+  if (e.contains("full")) value(e["full"], w + ".full", "full", -1);
+  if (e.contains("observer")) value(e["observer"], w + ".observer", "observer", -1);
+  if (e.contains("ancestors")) {
+    if (!e["ancestors"].is_array()) r.fail(w + ".ancestors", "expected an array");
+    for (std::size_t a = 0; a < e["ancestors"].size(); ++a)
+      value(e["ancestors"][a], w + ".ancestors[" + std::to_string(a) + "]", "ancestors", int(a));
+  }
+}
+
 long line_of(const std::string& text, std::size_t byte) {
   std::size_t end = std::min(byte, text.size());
   if (end == text.size()) {  // an error at the end of the input belongs to the last line with text
@@ -56,7 +103,10 @@ Case load_case(const std::string& path) {
   if (!in) throw input_error(path, 0, "cannot open case file");
   std::stringstream ss;
   ss << in.rdbuf();
-  const std::string text = ss.str();
+  return parse_case(ss.str(), path);
+}
+
+Case parse_case(const std::string& text, const std::string& path) {
   json j;
   try {
     j = json::parse(text);
@@ -81,6 +131,8 @@ Case load_case(const std::string& path) {
   if (!j.is_object()) r.fail("case", "expected a JSON object");
   r.known(j, "case", {"scene", "kernel", "observer", "queries", "lights", "materials", "camera", "name", "note"});
 
+  if (j.contains("note") && j["note"].is_string()) c.note = j["note"].get<std::string>();
+
   // scene
   if (!j.contains("scene") || !j["scene"].is_object()) r.fail("scene", "missing (an object with \"triangles\" or \"file\")");
   const json& js = j["scene"];
@@ -93,6 +145,9 @@ Case load_case(const std::string& path) {
   } else if (js.contains("triangles")) {
     const json& jt = js["triangles"];
     if (!jt.is_array()) r.fail("scene.triangles", "expected an array of triangles");
+    if (jt.size() > max_scene_triangles())
+      r.fail("scene.triangles", std::to_string(jt.size()) + " triangles exceed the limit of " +
+                                    std::to_string(max_scene_triangles()) + " (VKD_MAX_TRIANGLES)");
     for (std::size_t t = 0; t < jt.size(); ++t) {
       std::string w = "scene.triangles[" + std::to_string(t) + "]";
       if (!jt[t].is_array() || jt[t].size() != 3) r.fail(w, "expected three vertices [[x,y,z],[x,y,z],[x,y,z]]");
@@ -130,7 +185,7 @@ Case load_case(const std::string& path) {
     std::string w = "queries[" + std::to_string(q) + "]";
     const json& o = jq[q];
     if (!o.is_object()) r.fail(w, "expected an object");
-    r.known(o, w, {"x", "ancestors", "photons", "note"});
+    r.known(o, w, {"x", "ancestors", "photons", "note", "expect"});
     if (!o.contains("x")) r.fail(w, "query without x");
     Query qu;
     qu.x = r.point(o["x"], w + ".x");
@@ -148,6 +203,11 @@ Case load_case(const std::string& path) {
         r.known(ph, wp, {"p", "ancestor", "power", "tri"});
         qu.photons.push_back({r.point(ph["p"], wp + ".p"), r.point(ph["ancestor"], wp + ".ancestor")});
       }
+    }
+    if (o.contains("expect")) read_expect(r, o["expect"], w + ".expect", qu);
+    for (const auto& e : qu.expect) {
+      if (e.factor != "full" && !c.observer) r.fail(w + ".expect", "an expected " + e.factor + " factor needs an observer");
+      if (e.index >= int(qu.ancestors.size())) r.fail(w + ".expect.ancestors", "more expected values than ancestors");
     }
     if ((!qu.ancestors.empty() || !qu.photons.empty()) && !c.observer)
       r.fail(w, "ancestors and photons need an observer (\"observer\": [x, y, z])");

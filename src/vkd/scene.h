@@ -29,6 +29,11 @@ struct Scene {
 /// fewer than three vertices, an empty mesh.
 Scene load_mesh(const std::string& path);
 
+/// The most triangles a scene may have (VKD_MAX_TRIANGLES, default kDefaultMaxTriangles): readers
+/// stream their input and refuse, naming this limit, as soon as a scene would exceed it.
+constexpr std::size_t kDefaultMaxTriangles = 20000000;
+std::size_t max_scene_triangles();
+
 /// Fills stats.degenerate / stats.duplicated and the warnings (exact tests).
 void analyze_scene(Scene& scene, const std::string& what);
 

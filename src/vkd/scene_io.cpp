@@ -7,7 +7,9 @@
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <set>
@@ -47,7 +49,11 @@ bool parse_double(const std::string& tok, double& v) {
   return r.ec == std::errc() && r.ptr == e;
 }
 
-void fan(Scene& s, const std::vector<Vec3>& poly) {
+void fan(Scene& s, const std::vector<Vec3>& poly, const std::string& path, long line) {
+  const std::size_t limit = max_scene_triangles();
+  if (s.triangles.size() + (poly.size() - 2) > limit)
+    throw input_error(path, line, "the scene has more than " + std::to_string(limit) +
+                                      " triangles, the limit (set VKD_MAX_TRIANGLES to raise it; about 200 bytes per triangle)");
   for (std::size_t t = 1; t + 1 < poly.size(); ++t) s.triangles.push_back({poly[0], poly[t], poly[t + 1]});
 }
 
@@ -95,7 +101,7 @@ Scene load_obj(const std::string& path) {
       }
       if (poly.size() < 3) throw input_error(path, lineno, "face with fewer than three vertices");
       ++s.stats.faces;
-      fan(s, poly);
+      fan(s, poly, path, lineno);
     } else if (kw == "vt" || kw == "vn" || kw == "g" || kw == "o" || kw == "s" || kw == "usemtl" ||
                kw == "mtllib" || kw == "vp") {
       // not geometry
@@ -172,7 +178,7 @@ Scene load_openmesh(const std::string& path, const std::string& ext) {
     if (poly.size() < 3) throw input_error(path, 0, "face with fewer than three vertices");
     if (mesh.status(f).fixed_nonmanifold()) ++s.stats.recovered_nonmanifold;
     ++s.stats.faces;
-    fan(s, poly);
+    fan(s, poly, path, 0);
   }
   long want = declared_faces(path, ext);
   if (want >= 0 && long(s.stats.faces) != want)
@@ -188,22 +194,54 @@ Scene load_openmesh(const std::string& path, const std::string& ext) {
 
 }  // namespace
 
+std::size_t max_scene_triangles() {
+  const char* env = std::getenv("VKD_MAX_TRIANGLES");
+  if (!env || !*env) return kDefaultMaxTriangles;
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long v = std::strtoull(env, &end, 10);
+  if (errno || *end || v == 0 || env[0] == '-')
+    throw InputError(std::string("VKD_MAX_TRIANGLES='") + env + "' is not a positive integer");
+  return std::size_t(v);
+}
+
 void analyze_scene(Scene& s, const std::string& what) {
-  std::map<std::array<Vec3, 3>, std::size_t> seen;
   s.stats.degenerate = s.stats.duplicated = 0;
+  const std::size_t n = s.triangles.size();
   for (const Triangle& t : s.triangles) {
-    mpq_class e1[3], e2[3];
+    // Filter: N computed in double is certainly non-zero when a component exceeds a bound on its
+    // rounding error (differences of magnitude <= 2M, each rounded, then two products and a
+    // difference); only the rest is decided with rationals.
+    double M = 0;
+    for (const auto& p : t)
+      for (double c : p) M = std::max(M, std::fabs(c));
+    Vec3 e1 = t[1] - t[0], e2 = t[2] - t[0];
+    Vec3 nd = cross(e1, e2);
+    const double bound = 64 * 0x1p-52 * (4 * M * M);
+    if (std::isfinite(bound) && bound > 0x1p-1000 &&
+        (std::fabs(nd[0]) > bound || std::fabs(nd[1]) > bound || std::fabs(nd[2]) > bound))
+      continue;
+    mpq_class q1[3], q2[3];
     for (int m = 0; m < 3; ++m) {
-      e1[m] = mpq_class(t[1][m]) - mpq_class(t[0][m]);
-      e2[m] = mpq_class(t[2][m]) - mpq_class(t[0][m]);
+      q1[m] = mpq_class(t[1][m]) - mpq_class(t[0][m]);
+      q2[m] = mpq_class(t[2][m]) - mpq_class(t[0][m]);
     }
-    mpq_class n0 = e1[1] * e2[2] - e1[2] * e2[1], n1 = e1[2] * e2[0] - e1[0] * e2[2],
-              n2 = e1[0] * e2[1] - e1[1] * e2[0];
+    mpq_class n0 = q1[1] * q2[2] - q1[2] * q2[1], n1 = q1[2] * q2[0] - q1[0] * q2[2],
+              n2 = q1[0] * q2[1] - q1[1] * q2[0];
     if (n0 == 0 && n1 == 0 && n2 == 0) ++s.stats.degenerate;
-    std::array<Vec3, 3> key = t;
-    std::sort(key.begin(), key.end());
-    if (seen[key]++ > 0) ++s.stats.duplicated;
   }
+  // Duplicates (same vertex set): sort triangle indices by their sorted vertices (8 bytes per
+  // triangle rather than a map of keys), count equal neighbours.
+  auto key = [&](std::size_t i) {
+    std::array<Vec3, 3> k = s.triangles[i];
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  std::vector<std::size_t> idx(n);
+  for (std::size_t i = 0; i < n; ++i) idx[i] = i;
+  std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+  for (std::size_t i = 1; i < n; ++i)
+    if (key(idx[i]) == key(idx[i - 1])) ++s.stats.duplicated;
   if (s.stats.degenerate)
     s.warnings.push_back(what + ": " + std::to_string(s.stats.degenerate) + " degenerate (zero-area) triangles");
   if (s.stats.duplicated)

@@ -28,5 +28,6 @@ Command add_domains(CLI::App& app);
 Command add_estimate(CLI::App& app);
 Command add_check(CLI::App& app);
 Command add_report(CLI::App& app);
+Command add_stability(CLI::App& app);
 
 }  // namespace vkd::cli

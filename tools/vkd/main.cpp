@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   commands.push_back(vkd::cli::add_estimate(app));
   commands.push_back(vkd::cli::add_check(app));
   commands.push_back(vkd::cli::add_report(app));
+  commands.push_back(vkd::cli::add_stability(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
