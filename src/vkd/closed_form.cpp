@@ -1,5 +1,7 @@
 #include "vkd/closed_form.h"
 
+#include "vkd/double_double.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -7,40 +9,59 @@ namespace vkd {
 
 std::vector<ClippedPiece> clipped_pieces(const std::vector<Triangle>& triangles, const KernelBox& k, const Vec3& x) {
   std::vector<ClippedPiece> pieces;
-  const std::array<double, 3> lo = {-k.h[0], -k.h[1], -k.h[2]}, hi = {k.h[0], k.h[1], k.h[2]};
+  const std::array<DD, 3> lo = {-k.h[0], -k.h[1], -k.h[2]}, hi = {k.h[0], k.h[1], k.h[2]};
   for (std::size_t ti = 0; ti < triangles.size(); ++ti) {
     const Triangle& t = triangles[ti];
     bool out = false;
     for (int m = 0; m < 3 && !out; ++m) {
-      double mn = std::min({t[0][m], t[1][m], t[2][m]}) - x[m], mx = std::max({t[0][m], t[1][m], t[2][m]}) - x[m];
-      out = mn > hi[m] || mx < lo[m];
+      // conservative: rounding of the differences is far below the margin kept (a relative 2^-40)
+      const double mn = std::min({t[0][m], t[1][m], t[2][m]}) - x[m], mx = std::max({t[0][m], t[1][m], t[2][m]}) - x[m];
+      const double slack = 0x1p-40 * (std::fabs(x[m]) + std::fabs(mn) + std::fabs(mx));
+      out = mn > k.h[m] + slack || mx < -k.h[m] - slack;
     }
     if (out) continue;
-    std::array<std::array<double, 3>, 3> loc;
+    // local coordinates p - x, exactly (TwoSum): no rounding before the algorithm starts
+    std::array<std::array<DD, 3>, 3> loc;
     for (int v = 0; v < 3; ++v)
-      for (int m = 0; m < 3; ++m) loc[v][m] = t[v][m] - x[m];
-    ClippedPiece pc;
-    pc.triangle = ti;
-    PlaneFrame<double>& f = pc.frame;
+      for (int m = 0; m < 3; ++m) loc[v][m] = DD::two_sum(t[v][m], -x[m]);
+    PlaneFrame<DD> f;
     if (!f.init(loc)) continue;
-    std::vector<Pt2<double>> ring = f.ccw_ring(loc);
+    std::vector<Pt2<DD>> ring = f.ccw_ring(loc);
     for (const auto& hp : f.box_halfplanes(lo, hi)) {
       ring = clip_halfplane(ring, hp);
       if (ring.size() < 3) break;
     }
     if (ring.size() < 3) continue;
-    RingIntegral<double> ri;
-    auto to_u = [&](const Pt2<double>& p) {
+    RingIntegral<DD> ri;
+    const std::array<DD, 3> hd = {k.h[0], k.h[1], k.h[2]};
+    auto to_u = [&](const Pt2<DD>& p) {
       auto P = f.lift(p);
-      return std::array<double, 3>{P[0] / k.h[0], P[1] / k.h[1], P[2] / k.h[2]};
+      return std::array<DD, 3>{P[0] / hd[0], P[1] / hd[1], P[2] / hd[2]};
     };
     add_ring(ri, ring, ring[0], to_u);
-    const double elem = std::sqrt(f.N[0] * f.N[0] + f.N[1] * f.N[1] + f.N[2] * f.N[2]) / std::fabs(f.N[f.k]);
-    if (ri.kernel > 0) pc.factor = ri.kernel * elem * (27.0 / 64.0);
-    if (ri.area > 0) pc.area = ri.area * elem;
+    const DD elem = sqrt(f.N[0] * f.N[0] + f.N[1] * f.N[1] + f.N[2] * f.N[2]) / abs(f.N[f.k]);
+    ClippedPiece pc;
+    pc.triangle = ti;
+    if (ri.kernel > DD(0)) pc.factor = double(ri.kernel * elem * (DD(27) / DD(64)));
+    if (ri.area > DD(0)) pc.area = double(ri.area * elem);
     if (!(pc.area > 0)) continue;
-    for (const auto& p : ring) pc.ring3.push_back(f.lift(p));
-    pc.ring = std::move(ring);
+    // the double-precision frame and rings the samplers use
+    PlaneFrame<double>& fd = pc.frame;
+    for (int m = 0; m < 3; ++m) {
+      fd.A[m] = double(f.A[m]);
+      fd.N[m] = double(f.N[m]);
+    }
+    fd.k = f.k;
+    fd.i = f.i;
+    fd.j = f.j;
+    fd.alpha = double(f.alpha);
+    fd.beta = double(f.beta);
+    fd.gamma = double(f.gamma);
+    for (const auto& p : ring) {
+      pc.ring.push_back({double(p[0]), double(p[1])});
+      const auto P = f.lift(p);
+      pc.ring3.push_back({double(P[0]), double(P[1]), double(P[2])});
+    }
     pieces.push_back(std::move(pc));
   }
   return pieces;

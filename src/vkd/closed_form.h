@@ -26,16 +26,18 @@ struct ClippedPiece {
   double area = 0;                ///< its area (scene units squared)
 };
 
-/// Clips every scene triangle to B(x) (Sutherland-Hodgman in the triangle's plane frame, double,
-/// coordinates local to x) and integrates K over each piece in closed form. Triangles outside the
+/// Clips every scene triangle to B(x) (Sutherland-Hodgman in the triangle's plane frame, in
+/// double-double arithmetic (double_double.h) on the exact local coordinates p - x) and integrates K over each piece in closed form. Triangles outside the
 /// box, degenerate ones and pieces of zero area are left out. Pieces come in scene order.
 /// \warning a linear pass over all triangles (bounding-box rejection first).
 std::vector<ClippedPiece> clipped_pieces(const std::vector<Triangle>& triangles, const KernelBox& k, const Vec3& x);
 
 /// The same algorithm as the exact reference (clip in a plane frame, integrate the degree-6
-/// polynomial in closed form) in double precision, in coordinates local to x (p - x), so that
-/// boxes far from the origin lose no more than the rounding of p - x.
-/// \warning one square root per triangle (the area element); everything is rounded.
+/// polynomial in closed form) in compensated double precision: coordinates local to x taken
+/// exactly (TwoSum), then double-double arithmetic (error-free TwoSum / fma TwoProduct), and
+/// 1 - u^2 formed as (1 - u)(1 + u); each piece rounded once to double. Relative error at most
+/// 1e-12 on cases/stiff (tests/stiff), where plain double loses up to ~1e-8.
+/// \warning one square root per triangle (the area element); not exact: rounding remains.
 ClosedForm closed_form_full(const std::vector<Triangle>& triangles, const KernelBox& k, const Vec3& x);
 
 }  // namespace vkd

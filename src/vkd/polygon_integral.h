@@ -29,7 +29,7 @@ T simplex_kernel_integral(const std::array<Affine2<T>, 3>& L) {
   auto quad = [&](const Affine2<T>& l) {
     Poly q = zero();
     const T &a = l[0], &b = l[1], &c = l[2];
-    q[0][0] = T(1) - a * a;
+    q[0][0] = (T(1) - a) * (T(1) + a);  // = 1 - a^2; no cancellation next to a box face (|a| ~ 1)
     q[1][0] = T(-2) * a * b;
     q[0][1] = T(-2) * a * c;
     q[2][0] = -(b * b);

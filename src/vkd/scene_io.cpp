@@ -5,6 +5,7 @@
 // count is checked against the file's own count so that no face is ever dropped silently.
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
 
 #include <algorithm>
 #include <cerrno>
@@ -160,6 +161,10 @@ Scene load_openmesh(const std::string& path, const std::string& ext) {
     std::ifstream probe(path);
     if (!probe) throw input_error(path, 0, "cannot open file");
   }
+  // OpenMesh logs its own complaints on stderr; vkd reports one line itself (below)
+  omerr().disable();
+  omlog().disable();
+  omout().disable();
   PolyMesh mesh;
   mesh.request_vertex_status();
   mesh.request_face_status();

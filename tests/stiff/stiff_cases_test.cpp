@@ -48,8 +48,49 @@ Factors exact_factors(const Scene& s, const Case& c, const std::vector<Query>& q
   return f;
 }
 
+/// Exact equality of two sums of square roots. SqrtSum removes only small square factors from its
+/// radicands, so equal values may be written with different radicands: terms whose radicands m, r
+/// have a perfect-square product are merged (c sqrt(m) = c sqrt(m r) / r sqrt(r)); square roots of
+/// integers whose pairwise products are not squares are linearly independent over the rationals,
+/// so the values are equal exactly when every merged coefficient of the difference is 0.
+bool equal(const SqrtSum& a, const SqrtSum& b) {
+  std::vector<std::pair<mpz_class, mpq_class>> cls;  // representative radicand, coefficient
+  auto put = [&](const mpz_class& m, const mpq_class& c) {
+    for (auto& [r, k] : cls) {
+      const mpz_class mr = m * r;
+      if (mpz_perfect_square_p(mr.get_mpz_t())) {
+        mpz_class root;
+        mpz_sqrt(root.get_mpz_t(), mr.get_mpz_t());
+        mpq_class f(root, r);
+        f.canonicalize();
+        k += c * f;
+        return;
+      }
+    }
+    cls.push_back({m, c});
+  };
+  for (const auto& [m, c] : a.terms()) put(m, c);
+  for (const auto& [m, c] : b.terms()) put(m, -c);
+  for (const auto& [r, k] : cls)
+    if (k != 0) return false;
+  return true;
+}
+bool equal(const std::vector<SqrtSum>& a, const std::vector<SqrtSum>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!equal(a[i], b[i])) return false;
+  return true;
+}
+bool equal(const std::vector<std::vector<SqrtSum>>& a, const std::vector<std::vector<SqrtSum>>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!equal(a[i], b[i])) return false;
+  return true;
+}
+
 bool same(const Factors& a, const Factors& b) {
-  return a.full == b.full && a.observer == b.observer && a.ancestors == b.ancestors && a.area_full == b.area_full;
+  return equal(a.full, b.full) && equal(a.observer, b.observer) && equal(a.ancestors, b.ancestors) &&
+         equal(a.area_full, b.area_full);
 }
 
 SqrtSum expected(const Expectation& e) {
@@ -121,7 +162,7 @@ TEST_CASE("stiff cases: the exact path holds its invariants and meets every clos
                                                       : f.ancestors[qi][std::size_t(e.index)];
         const SqrtSum want = expected(e);
         INFO("got " << got.to_decimal(30) << " want " << (want.is_zero() ? std::string("0") : want.to_decimal(30)));
-        CHECK(got == want);
+        CHECK(equal(got, want));
         ++closed_forms;
       }
     }
@@ -184,10 +225,7 @@ TEST_CASE("stiff cases: exact invariance under permutation, orientation, order, 
       if (ok) {
         ++split;
         Factors f = exact_factors(s, c, c.queries, c.observer);
-        CHECK(f.full == base.full);
-        CHECK(f.area_full == base.area_full);
-        CHECK(f.observer == base.observer);
-        CHECK(f.ancestors == base.ancestors);
+        CHECK(same(f, base));
       }
     }
   }

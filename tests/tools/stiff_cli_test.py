@@ -9,7 +9,7 @@ issue 6's 10-million-triangle measurement."""
 import csv, glob, json, os, signal, subprocess, sys, tempfile, time
 from fractions import Fraction
 
-vkd, src = sys.argv[1], sys.argv[2]
+vkd, src = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 tmp = tempfile.mkdtemp()
 failures = []
 

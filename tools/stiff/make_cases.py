@@ -253,6 +253,66 @@ add('ancestor_in_plane', 'ancestors in the floor\'s plane (floor edge-on: 0), at
                         'expect': {'full': q(floorF + wallF), 'observer': q(front + wallF),
                                    'ancestors': [q(wallF), q(front + wallF), q(front)]}}], observer=[-0.2, 0.0, 2.0])
 
+# --- closed-form stressors: tilted planes far away and much larger than the box, kernels near 0 ---
+def pmul(a, b):
+    r = [Fr(0)] * (len(a) + len(b) - 1)
+    for i, u in enumerate(a):
+        for j, v in enumerate(b):
+            r[i + j] += u * v
+    return r
+
+
+def pint(p, a, b):
+    return sum(c * (b ** (i + 1) - a ** (i + 1)) / (i + 1) for i, c in enumerate(p))
+
+
+def kern_poly(p0, p1, h):
+    """(3/4)(1 - ((p0 + p1 X)/h)^2) as a polynomial in X."""
+    return [Fr(3, 4) * (1 - p0 * p0 / (h * h)), Fr(3, 4) * (-2 * p0 * p1 / (h * h)), Fr(3, 4) * (-p1 * p1 / (h * h))]
+
+
+def tilted_rect(x, h, zc, s, X0, X1, Y0, Y1):
+    """The rectangle X in [X0, X1], Y in [Y0, Y1] of the plane z = zc + s (X - x0) (x0 = x[0]), as two
+    triangles, and its exact F as a sum of terms [coef, radicand] (the area element sqrt(1 + s^2))."""
+    x0 = x[0]
+    P = lambda X, Y: [X, Y, zc + s * (X - x0)]
+    tris = [[P(X0, Y0), P(X1, Y0), P(X1, Y1)], [P(X0, Y0), P(X1, Y1), P(X0, Y1)]]
+    for t in tris:
+        for v in t:
+            assert Fr(v[2]) == Fr(zc) + Fr(s) * (Fr(v[0]) - Fr(x0)), 'vertex not exactly on the plane'
+    X = [Fr(v) for v in x]
+    H = [Fr(v) for v in h]
+    S, Z = Fr(s), Fr(zc)
+    # in local t = X - x0: u_x = t / hx, u_z = (Z - xz + S t) / hz
+    lo, hi = max(Fr(X0) - X[0], -H[0]), min(Fr(X1) - X[0], H[0])
+    a, b = sorted([(-H[2] - (Z - X[2])) / S, (H[2] - (Z - X[2])) / S])
+    lo, hi = max(lo, a), min(hi, b)
+    fx = pint(pmul(kern_poly(Fr(0), Fr(1), H[0]), kern_poly(Z - X[2], S, H[2])), lo, hi) if hi > lo else Fr(0)
+    fy = H[1] * epan1((Fr(Y0) - X[1]) / H[1], (Fr(Y1) - X[1]) / H[1])
+    return tris, [[q(fx * fy), q(1 + S * S)]]
+
+
+x = [1e6 + 0.1, -7e5 + 0.3, 3e5 + 0.7]
+hh = 1e-3
+tris, F = tilted_rect(x, H3(hh), x[2] + 0.3 * hh, 0.5, x[0] - 1024.0, x[0] + 1024.0, x[1] - 1024.0, x[1] + 1024.0)
+add('tilted_far_big', 'a plane of slope 1/2, 2048 units wide, through a box of h = 1e-3 a million units out: the plane offset at x cancels',
+    tris, hh, [{'x': x, 'expect': {'full': F}}])
+x = [1e7 + 0.1, 0.3, -1e7 + 0.7]
+hh = 1e-4
+tris, F = tilted_rect(x, H3(hh), x[2] + hh * (1 - 2.0 ** -20) - 0.5 * 3e-5, 0.5, x[0] - 3e-5, x[0] + 3e-5, x[1] - 1.0, x[1] + 1.0)
+add('tilted_far_near_face', 'a tilted plane 1e7 out skimming a box face (1 - u_z^2 down to ~1e-6): cancellation in the kernel and the plane offset',
+    tris, hh, [{'x': x, 'expect': {'full': F}}])
+x = [0.25, 0.0, 0.125]
+tris, F = tilted_rect(x, H3(1.0), 0.1875, 0.5, -0.5, 0.5, 0.0, 1e-12)
+add('tilted_sliver_1e12', 'a tilted 1 x 1e-12 rectangle as two slivers of aspect ratio 1e12: the cross product of nearly parallel edges',
+    tris, 1.0, [{'x': x, 'expect': {'full': F}}])
+for hh in [0.3, 1e-5]:
+    x = [0.1, 0.2, -0.4]
+    zc = x[2] + hh * (1 - 2.0 ** -26)
+    r0, r1 = (x[0] - 2 * hh, x[0] + 0.5 * hh), (x[1] - 0.25 * hh, x[1] + 3 * hh)
+    add('near_face_h%g' % hh, 'a floor 2^-26 h below the box face z = x_z + h (h = %g): 1 - u^2 ~ 3e-8 cancels in double' % hh,
+        rect(2, zc, r0, r1), hh, [{'x': x, 'expect': {'full': q(rect_F(2, zc, r0, r1, x, H3(hh)))}}])
+
 os.makedirs(out_dir, exist_ok=True)
 for name, c in cases.items():
     with open(os.path.join(out_dir, name + '.json'), 'w') as f:

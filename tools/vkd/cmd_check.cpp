@@ -34,6 +34,8 @@ nlohmann::json load_json(const std::string& path) {
     std::string what = e.what();
     auto p = what.find("syntax error");
     throw input_error(path, line, "malformed JSON: " + (p == std::string::npos ? what : what.substr(p)));
+  } catch (const nlohmann::json::exception& e) {  // e.g. number overflow (1e999): not finite
+    throw input_error(path, 0, std::string("malformed JSON: ") + e.what());
   }
 }
 
