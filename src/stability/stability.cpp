@@ -99,9 +99,8 @@ std::vector<StabilityMethod> stability_methods() {
   std::vector<StabilityMethod> v;
   v.push_back({"closed-form", false, {}, [](const Case& c, MethodState*, std::size_t qi, const StabilitySettings&) {
                  MethodFactors m;
-                 const auto pieces = clipped_pieces(c.scene.triangles, c.kernel, c.queries[qi].x);
-                 for (const auto& p : pieces) m.full += p.factor;
-                 m.full_pieces = long(pieces.size());
+                 m.full = closed_form_full(c.scene.triangles, c.kernel, c.queries[qi].x).full;
+                 m.full_pieces = long(clipped_pieces(c.scene.triangles, c.kernel, c.queries[qi].x).size());
                  return m;
                }});
   // --- further deterministic methods: one entry each (float-split plugs in here) ---------------

@@ -68,12 +68,13 @@ std::vector<ClippedPiece> clipped_pieces(const std::vector<Triangle>& triangles,
 }
 
 ClosedForm closed_form_full(const std::vector<Triangle>& triangles, const KernelBox& k, const Vec3& x) {
-  ClosedForm r;
+  // compensated sums (double-double): a million pieces add no more than one rounding
+  DD full = 0, area = 0;
   for (const ClippedPiece& p : clipped_pieces(triangles, k, x)) {
-    r.full += p.factor;
-    r.area += p.area;
+    full += DD(p.factor);
+    area += DD(p.area);
   }
-  return r;
+  return {double(full), double(area)};
 }
 
 }  // namespace vkd
