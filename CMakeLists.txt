@@ -120,6 +120,7 @@ add_executable(vkd_tests
   tests/fast/estimator_test.cpp
   tests/check/result_check_test.cpp
   tests/stiff/stiff_cases_test.cpp
+  tests/src/double_double_test.cpp
 )
 target_link_libraries(vkd_tests PRIVATE vkd_estimate vkd_reference vkd_vtk vkd_fast vkd_core Catch2::Catch2WithMain
                       VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
