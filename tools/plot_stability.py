@@ -6,12 +6,13 @@ smallest half-width) and against the smallest angle of the triangles meeting the
 per method; exact zeros are drawn at 1e-18, rows with failures circled in red, the 1e-12 target
 dashed. Writes OUT.png (vkd passes a temporary name and renames it). Needs Debian's
 python3-matplotlib (run with /usr/bin/python3)."""
-import csv, math, sys
+import csv, math, os, sys
 
 import matplotlib
 matplotlib.use('Agg')
 import matplotlib.pyplot as plt
 
+parent = os.getppid()
 rows = list(csv.DictReader(open(sys.argv[1])))
 out = sys.argv[2]
 FLOOR = 1e-18
@@ -49,3 +50,6 @@ for ax, key, label in [(axes[0], 'dist_over_h', '|x|_inf / min h'), (axes[1], 'm
 fig.suptitle('vkd stability: %d rows over %d cases' % (len(rows), len({r['case'] for r in rows})))
 fig.tight_layout()
 fig.savefig(out, dpi=100, format='png')
+if os.getppid() != parent:  # vkd was interrupted meanwhile: it can no longer rename or remove the file
+    os.remove(out)
+    sys.exit(1)
