@@ -85,7 +85,8 @@ int run_stability(StabilityOptions o) {
   const std::string script = env ? env : std::string(VKD_SOURCE_DIR) + "/tools/plot_stability.py";
   const std::string png = dir + "stability.png", tmp = png + ".tmp." + std::to_string(getpid()) + ".png";
   register_temp(tmp);  // removed by the interrupt handler if the plot is cut short
-  const std::string cmd = "/usr/bin/python3 '" + script + "' '" + dir + "stability.csv' '" + tmp + "'";
+  // exec: the plot's parent is vkd itself, so it can tell when vkd was interrupted meanwhile
+  const std::string cmd = "exec /usr/bin/python3 '" + script + "' '" + dir + "stability.csv' '" + tmp + "'";
   const int rc = std::system(cmd.c_str());
   if (rc != 0 || std::rename(tmp.c_str(), png.c_str()) != 0) {
     std::remove(tmp.c_str());
