@@ -264,13 +264,18 @@ if ok:
         return Fraction(3, 4) * ((b - a) - (b ** 3 - a ** 3) / 3)
     want = float(h * e1(Fraction(-1), Fraction(1)) * h * e1(Fraction(-1), Fraction(1)) * Fraction(3, 4) * (1 - Fraction(1, 4) ** 2))
     check('large scene: closed-form equals the closed form of the floor (1e-12)', abs(got - want) <= 1e-12 * want, (got, want))
-check('large scene: streamed load in bounded memory (<= 400 bytes per triangle + 200 MB)', ok and peak <= 400 * ntri + 200e6, (rc, err[-300:], peak))
+# under AddressSanitizer (tools/sanitize sets VKD_SANITIZED) shadow memory and quarantine make the
+# peak meaningless: the bounds are checked in the plain build only
+sanitized = os.environ.get('VKD_SANITIZED') == '1'
+check('large scene: streamed load in bounded memory (<= 400 bytes per triangle + 200 MB)%s' % (' [bound not checked: sanitized]' if sanitized else ''),
+      ok and (sanitized or peak <= 400 * ntri + 200e6), (rc, err[-300:], peak))
 limit = ntri // 2
 rc, out, err, peak2, secs = peak_of(['factor', bigcase, '--method', 'closed-form'], env={'VKD_MAX_TRIANGLES': str(limit)})
 lines = err.strip().splitlines()
 check('large scene over VKD_MAX_TRIANGLES=%d: refused, exit 2, one line naming the limit and the line, nothing on stdout' % limit,
       rc == 2 and out == '' and len(lines) == 1 and str(limit) in lines[0] and 'VKD_MAX_TRIANGLES' in lines[0] and 'big.obj:' in lines[0], err)
-check('large scene refusal stops reading at the limit (peak %.0f MB)' % (peak2 / 1e6), peak2 <= 400 * limit + 200e6)
+check('large scene refusal stops reading at the limit (peak %.0f MB)%s' % (peak2 / 1e6, ' [bound not checked: sanitized]' if sanitized else ''),
+      sanitized or peak2 <= 400 * limit + 200e6)
 
 print('%d failures' % len(failures))
 sys.exit(1 if failures else 0)
