@@ -105,6 +105,11 @@ add_library(vkd_render STATIC
 target_link_libraries(vkd_render PUBLIC vkd_mc_normalizer vkd_estimate vkd_fast vkd_core TBB::tbb PRIVATE ZLIB::ZLIB)
 target_compile_options(vkd_render PRIVATE -Wall -Wextra)
 
+# --- stability report on stiff cases (exact + closed-form + fast) ----------------------------
+add_library(vkd_stability STATIC src/stability/stability.cpp)
+target_link_libraries(vkd_stability PUBLIC vkd_reference vkd_fast vkd_core)
+target_compile_options(vkd_stability PRIVATE -Wall -Wextra)
+
 # --- command-line tool ---------------------------------------------------------------------
 add_executable(vkd
   tools/vkd/main.cpp
@@ -115,9 +120,10 @@ add_executable(vkd
   tools/vkd/cmd_check.cpp
   tools/vkd/cmd_report.cpp
   tools/vkd/cmd_render.cpp
+  tools/vkd/cmd_stability.cpp
 )
 target_include_directories(vkd PRIVATE tools/vkd)
-target_link_libraries(vkd PRIVATE vkd_render vkd_mc_normalizer vkd_estimate vkd_report vkd_reference vkd_vtk vkd_fast vkd_core CLI11::CLI11 TBB::tbb)
+target_link_libraries(vkd PRIVATE vkd_render vkd_mc_normalizer vkd_estimate vkd_report vkd_stability vkd_reference vkd_vtk vkd_fast vkd_core CLI11::CLI11 TBB::tbb)
 set_target_properties(vkd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_definitions(vkd PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
@@ -139,6 +145,8 @@ add_executable(vkd_tests
   tests/render/photon_tracer_test.cpp
   tests/render/render_case_test.cpp
   tests/estimate/mc_normalizer_test.cpp
+  tests/stiff/stiff_cases_test.cpp
+  tests/src/double_double_test.cpp
 )
 target_link_libraries(vkd_tests PRIVATE vkd_render vkd_estimate vkd_reference vkd_vtk vkd_fast vkd_core Catch2::Catch2WithMain
                       VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
@@ -177,3 +185,17 @@ foreach(mode leak analytic auto threads errors estimate)
                    ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/render_${mode})
   set_tests_properties(render_${mode} PROPERTIES TIMEOUT 300)
 endforeach()
+
+# --- stiff cases, fuzzing, sanitizers (issue 6) ---------------------------------------------
+# libFuzzer targets: configure a separate tree with clang (tools/fuzz does it), never the main one.
+option(VKD_FUZZ "build the libFuzzer targets (needs clang; see tools/fuzz)" OFF)
+if(VKD_FUZZ)
+  foreach(t case_json obj exact)
+    add_executable(fuzz_${t} tests/fuzz/fuzz_${t}.cpp)
+    target_link_libraries(fuzz_${t} PRIVATE vkd_reference vkd_core)
+    target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+    target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()
+add_test(NAME stiff_cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/tools/stiff_cli_test.py $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
+set_tests_properties(stiff_cli PROPERTIES TIMEOUT 900)

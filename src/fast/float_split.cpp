@@ -36,6 +36,7 @@ FloatSplitEstimate float_split(const FastScene& s, const KernelBox& k, const Vec
     bool neg = false;
     values(r.full, e.full.value, e.area_full, neg);
     for (const auto& p : r.full.pieces) out.pieces += p.size();
+    out.full_pieces = r.full.terms.size();
     if (r.observer) {
       double F, A;
       values(*r.observer, F, A, neg);

@@ -15,7 +15,8 @@ namespace vkd::fast {
 struct FloatSplitEstimate {
   QueryEstimate estimate;
   std::vector<std::string> failures;
-  std::size_t pieces = 0;  ///< convex pieces of all domains
+  std::size_t pieces = 0;       ///< convex pieces of all domains
+  std::size_t full_pieces = 0;  ///< receivers of the full domain (non-empty clipped pieces)
 };
 
 FloatSplitEstimate float_split(const FastScene& s, const KernelBox& k, const Vec3& x, const std::optional<Vec3>& y,
