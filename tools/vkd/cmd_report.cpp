@@ -37,13 +37,7 @@ int run_report(ReportOptions o) {
   std::unique_ptr<tbb::global_control> threads;
   if (o.threads > 0)
     threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
-  const bool tty = isatty(2);
-  Report rep = build_report(o.cases, o.s, [&](long done, long total) {
-    if (!tty) return;
-    const int w = 40, f = int(w * done / std::max(1L, total));
-    std::fprintf(stderr, "\r[%s%s] %ld/%ld", std::string(f, '#').c_str(), std::string(w - f, ' ').c_str(), done, total);
-    if (done == total) std::fprintf(stderr, "\n");
-  });
+  Report rep = build_report(o.cases, o.s, progress_bar());
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   if (ec) throw InputError(o.out + ": cannot create the output folder: " + ec.message());

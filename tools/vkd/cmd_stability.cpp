@@ -68,13 +68,7 @@ int run_stability(StabilityOptions o) {
     cases.push_back(load_case(p));
     print_warnings(cases.back());
   }
-  const bool tty = isatty(2);
-  StabilityReport rep = build_stability(cases, o.methods, o.s, [&](long done, long total) {
-    if (!tty) return;
-    const int w = 40, f = int(w * done / std::max(1L, total));
-    std::fprintf(stderr, "\r[%s%s] %ld/%ld", std::string(f, '#').c_str(), std::string(w - f, ' ').c_str(), done, total);
-    if (done == total) std::fprintf(stderr, "\n");
-  });
+  StabilityReport rep = build_stability(cases, o.methods, o.s, progress_bar());
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   if (ec) throw InputError(o.out + ": cannot create the output folder: " + ec.message());

@@ -19,6 +19,8 @@ struct Command {
 
 /// Prints the case's warnings (unknown keys, degenerate or duplicated triangles) to stderr.
 void print_warnings(const Case& c);
+/// A progress callback (done, total) that draws a bar on stderr when it is a terminal, else nothing.
+std::function<void(long, long)> progress_bar();
 /// Writes JSON to `out` atomically, or to stdout when `out` is empty.
 void emit_json(const ojson& j, const std::string& out);
 

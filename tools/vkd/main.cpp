@@ -1,4 +1,8 @@
 // vkd: the command-line tool. Thin: each subcommand fills an options struct and calls the library.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
 #include <iostream>
 
 #include "command.h"
@@ -9,6 +13,17 @@ namespace vkd::cli {
 
 void print_warnings(const Case& c) {
   for (const auto& w : c.warnings) std::cerr << "vkd: warning: " << w << "\n";
+}
+
+std::function<void(long, long)> progress_bar() {
+  const bool tty = isatty(2);
+  return [tty](long done, long total) {
+    if (!tty) return;
+    const int w = 40, f = int(w * done / std::max(1L, total));
+    std::fprintf(stderr, "\r[%s%s] %ld/%ld", std::string(std::size_t(f), '#').c_str(),
+                 std::string(std::size_t(w - f), ' ').c_str(), done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+  };
 }
 
 void emit_json(const ojson& j, const std::string& out) {
