@@ -171,7 +171,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME cli_factor COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/tools/cli_test.py $<TARGET_FILE:vkd>)
 add_test(NAME estimators_cli COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/estimators_cli_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
 add_test(NAME domains_cli COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/domains_cli_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
-# ParaView checks of `vkd domains` (pvpython, headless through xvfb-run); exit 77 = skipped with the reason
+# ParaView checks of `vkd domains` (pvpython, headless under an Xvfb each test starts with -displayfd); exit 77 = skipped with the reason
 foreach(mode integrals screenshot)
   add_test(NAME paraview_domains_${mode}
            COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/paraview_domains_test.py ${mode} $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR}

@@ -8,15 +8,16 @@
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Boolean_set_operations_2.h>
-#include <CGAL/Polygon_2.h>
-#include <CGAL/Polygon_set_2.h>
-#include <CGAL/Polygon_with_holes_2.h>
+#include <CGAL/Arr_curve_data_traits_2.h>
+#include <CGAL/Arr_extended_dcel.h>
+#include <CGAL/Arr_segment_traits_2.h>
+#include <CGAL/Arrangement_2.h>
 
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <cmath>
 
 #include "vkd/exact_piece.h"
@@ -35,9 +36,8 @@ using QRing = std::vector<QP2>;
 
 using EK = cgal::ExactKernel;
 using IK = cgal::InputKernel;
-using Polygon2 = CGAL::Polygon_2<EK>;
-using PolygonWH = CGAL::Polygon_with_holes_2<EK>;
-using PolySet = CGAL::Polygon_set_2<EK>;
+using EFT = EK::FT;
+using EP2 = EK::Point_2;
 
 using TriIt = std::vector<IK::Triangle_3>::const_iterator;
 using Primitive = CGAL::AABB_triangle_primitive<IK, TriIt>;
@@ -62,11 +62,14 @@ IV iv(const Q& q) { return IV(CGAL::to_interval(q)); }
 struct Halfspace {
   Q3 n, o;
   IV3 ni, oi;
+  double nd[3], od[3];  // n and o rounded to double (relative error <= 2^-52 each): the box filter
   Halfspace(const Q3& n_, const Q3& o_) : n(n_), o(o_) { set_intervals(); }
   void set_intervals() {
     for (int m = 0; m < 3; ++m) {
       ni[m] = iv(n[m]);
       oi[m] = iv(o[m]);
+      nd[m] = n[m].get_d();
+      od[m] = o[m].get_d();
     }
   }
   void flip() {
@@ -80,14 +83,21 @@ struct Halfspace {
   }
 };
 
-// Upper bound of f over an axis-aligned box (f is linear and separable): certified.
+// Upper bound of f over an axis-aligned box (f is linear and separable), certified: plain double
+// arithmetic with an a-priori bound on its error. With u = 2^-53, n~ and o~ the doubles of n and o
+// (|n - n~| <= 2u|n~|, |o - o~| <= 2u|o~|) and c the box corner that maximizes each term, the
+// exact value sum n_m (c_m - o_m) differs from the double evaluation by at most
+// 8u sum |n~_m| (|c_m| + |o~_m|) (input rounding 4u, the subtraction, product and three-term sum
+// 4u more, each to first order; 16u is used, and an absolute 1e-300 for underflow). The bound is
+// only ever used to prune (a node certainly outside), never to decide a predicate.
 double upper_bound_on_box(const Halfspace& h, const CGAL::Bbox_3& b) {
-  IV sum(0);
+  double sum = 0, mag = 0;
   for (int m = 0; m < 3; ++m) {
-    IV lo = h.ni[m] * (IV(b.min(m)) - h.oi[m]), hi = h.ni[m] * (IV(b.max(m)) - h.oi[m]);
-    sum += IV(std::max(lo.sup(), hi.sup()));
+    const double c = h.nd[m] >= 0 ? b.max(m) : b.min(m);
+    sum += h.nd[m] * (c - h.od[m]);
+    mag += std::fabs(h.nd[m]) * (std::fabs(c) + std::fabs(h.od[m]));
   }
-  return sum.sup();
+  return sum + (16 * 0x1p-53 * mag + 1e-300);
 }
 
 // AABB-tree traversal that lists the primitives in nodes meeting a convex polytope (given by
@@ -203,19 +213,6 @@ bool contains_all(const QRing& c, const QRing& pts) {
   return true;
 }
 
-Polygon2 to_cgal(const QRing& r) {
-  Polygon2 p;
-  for (auto& v : r) p.push_back(EK::Point_2(EK::FT(v[0]), EK::FT(v[1])));
-  return p;
-}
-
-QRing from_cgal(const Polygon2& p) {
-  QRing r;
-  for (auto it = p.vertices_begin(); it != p.vertices_end(); ++it)
-    r.push_back({Q(CGAL::exact(it->x())), Q(CGAL::exact(it->y()))});
-  return r;
-}
-
 // The box B(x) in exact rationals: centre, corners and inverse half-widths.
 struct ExactBox {
   Q3 x, lo, hi, invh;
@@ -244,11 +241,116 @@ struct Receiver {
   Q3 cover_centroid;
 };
 
-// The visible part of a receiver from one viewpoint: all of it, none of it, or a polygon set.
-struct Visible {
-  enum Kind { All, None, Some } kind = All;
-  PolySet set;
+// --- the shadow arrangement ------------------------------------------------------------------
+// Segment traits whose Intersect_2 answers at once for two segments that share an endpoint (the
+// very same point object) and are not collinear: they meet only there. CGAL 5.5's own functor
+// intersects their supporting lines, a new lazy point whose comparisons with the shared endpoint
+// then fall back to exact arithmetic; adjacent shadows produce this case everywhere. Every other
+// case (crossing, collinear overlap) goes to the base functor unchanged.
+struct SharedEndpointTraits : CGAL::Arr_segment_traits_2<EK> {
+  using Base = CGAL::Arr_segment_traits_2<EK>;
+  class Intersect_2 {
+    const SharedEndpointTraits& t_;
+
+   public:
+    explicit Intersect_2(const SharedEndpointTraits& t) : t_(t) {}
+    template <class OutputIterator>
+    OutputIterator operator()(const X_monotone_curve_2& c1, const X_monotone_curve_2& c2, OutputIterator oi) const {
+      using Intersection_point = std::pair<Point_2, Multiplicity>;
+      using Intersection_result = boost::variant<Intersection_point, X_monotone_curve_2>;
+      const EP2 &l1 = c1.left(), &r1 = c1.right(), &l2 = c2.left(), &r2 = c2.right();
+      const EP2 *s = nullptr, *o1 = nullptr, *o2 = nullptr;
+      int shared = 0;
+      if (CGAL::identical(l1, l2)) s = &l1, o1 = &r1, o2 = &r2, ++shared;
+      if (CGAL::identical(r1, r2)) s = &r1, o1 = &l1, o2 = &l2, ++shared;
+      if (CGAL::identical(l1, r2)) s = &l1, o1 = &r1, o2 = &l2, ++shared;
+      if (CGAL::identical(r1, l2)) s = &r1, o1 = &l1, o2 = &r2, ++shared;
+      if (shared == 1 && CGAL::orientation(*s, *o1, *o2) != CGAL::COLLINEAR) {
+        *oi++ = Intersection_result(Intersection_point(*s, 1));
+        return oi;
+      }
+      return static_cast<const Base&>(t_).intersect_2_object()(c1, c2, oi);
+    }
+  };
+  Intersect_2 intersect_2_object() const { return Intersect_2(*this); }
 };
+
+// Winding increments carried by an arrangement curve: crossing the curve, directed from its
+// lexicographically smaller end to its larger one, from its right side to its left side adds
+// `shadow` to the number of shadows and `receiver` to the receiver's winding number.
+struct Winding {
+  int shadow = 0, receiver = 0;
+  bool operator==(const Winding& o) const { return shadow == o.shadow && receiver == o.receiver; }
+};
+struct WindingSum {
+  Winding operator()(const Winding& a, const Winding& b) const { return {a.shadow + b.shadow, a.receiver + b.receiver}; }
+};
+using ArrTraits = CGAL::Arr_curve_data_traits_2<SharedEndpointTraits, Winding, WindingSum>;
+enum class Region { Unset, Outside, Visible, Hidden };
+struct FaceLabel {
+  int shadow = 0, receiver = 0;
+  Region region = Region::Unset;
+};
+using Arrangement = CGAL::Arrangement_2<ArrTraits, CGAL::Arr_face_extended_dcel<ArrTraits, FaceLabel>>;
+using ArrCurve = ArrTraits::X_monotone_curve_2;
+
+// What one viewpoint casts on one receiver: the oriented boundary edges of its shadows (each
+// shadow a convex polygon, counter-clockwise; an edge shared by two adjacent shadows in opposite
+// directions is cancelled before anything is built, since it changes no winding number).
+struct ShadowSet {
+  bool hides_all = false;  // the viewpoint sees none of the receiver (in its plane, or one shadow covers it)
+  bool any = false;        // some occluder casts a shadow of positive area on the receiver's cover
+  std::vector<EP2> points;                          // projected vertices, each built once
+  std::map<std::pair<int, int>, int> net;           // (a < b) -> number of edges a->b minus edges b->a
+  bool no_edges() const {
+    for (const auto& e : net)
+      if (e.second != 0) return false;
+    return true;
+  }
+  void add_ring(const std::vector<int>& ring) {
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+      int a = ring[k], b = ring[(k + 1) % ring.size()];
+      if (a == b) continue;
+      if (a < b) ++net[{a, b}];
+      else --net[{b, a}];
+    }
+  }
+  // The surviving edges as arrangement curves, with their shadow winding increments.
+  void curves(std::vector<ArrCurve>& out) const {
+    for (const auto& e : net) {
+      if (e.second == 0) continue;
+      const EP2 &a = points[std::size_t(e.first.first)], &b = points[std::size_t(e.first.second)];
+      if (a == b) continue;  // distinct constructions of one point: no edge
+      // e.second edges a->b, interior on their left; seen from the smaller end to the larger.
+      const int d = CGAL::compare_xy(a, b) == CGAL::SMALLER ? e.second : -e.second;
+      out.emplace_back(SharedEndpointTraits::X_monotone_curve_2(a, b), Winding{d, 0});
+    }
+  }
+};
+
+EP2 ep2(const QP2& p) { return EP2(EFT(p[0]), EFT(p[1])); }
+
+// Sign of the orientation of c relative to the directed line a->b.
+int orient(const EP2& a, const EP2& b, const EP2& c) { return int(CGAL::orientation(a, b, c)); }
+
+// True when the convex counter-clockwise polygons P and C overlap with positive area: no edge line
+// of either one has the other entirely on its closed outer side.
+bool overlap_with_area(const std::vector<EP2>& P, const std::vector<EP2>& C) {
+  auto separates = [](const std::vector<EP2>& A, const std::vector<EP2>& B) {
+    for (std::size_t e = 0; e < A.size(); ++e) {
+      const EP2 &a = A[e], &b = A[(e + 1) % A.size()];
+      bool all_out = true;
+      for (const EP2& p : B)
+        if (orient(a, b, p) > 0) {
+          all_out = false;
+          break;
+        }
+      if (all_out) return true;
+    }
+    return false;
+  };
+  return !separates(P, C) && !separates(C, P);
+}
 
 }  // namespace
 
@@ -287,7 +389,10 @@ struct ExactReference::Impl {
                  std::size_t t, bool keep, Domain& d) const {
     if (rings.empty() || rings[0].empty()) return;
     SqrtSum F, A;
-    integrate_rings(f, rings, x, invh, F, A);  // the closed form (exact_piece.h)
+    auto geom = std::make_shared<const ExactPieceGeometry>(ExactPieceGeometry{f, rings});
+    // The closed form (exact_piece.h): the area exactly, the kernel integral as a certified
+    // enclosure that becomes exact only where a rounding needs it.
+    integrate_rings_deferred(geom, x, invh, F, A);
     d.factor.add(F);
     d.area.add(A);
     if (keep) {
@@ -303,37 +408,28 @@ struct ExactReference::Impl {
       }
       piece.area = A;
       piece.kernel_integral = F;
-      piece.exact = std::make_shared<const ExactPieceGeometry>(ExactPieceGeometry{f, rings});
+      piece.exact = std::move(geom);
       d.pieces.push_back(std::move(piece));
     }
   }
 
-  void integrate_set(const Receiver& r, const PolySet& s, const Q3& x, const Q3& invh, bool keep, Domain& d) const {
-    std::vector<PolygonWH> pwhs;
-    s.polygons_with_holes(std::back_inserter(pwhs));
-    for (const auto& pwh : pwhs) {
-      std::vector<QRing> rings;
-      rings.push_back(from_cgal(pwh.outer_boundary()));
-      for (auto h = pwh.holes_begin(); h != pwh.holes_end(); ++h) rings.push_back(from_cgal(*h));
-      integrate(r.frame, rings, x, invh, r.t, keep, d);
-    }
-  }
-
-  // The part of receiver r visible from viewpoint v (exact polygon splitting). `any_shadow` is
-  // set when some occluder casts a shadow of positive area on the receiver.
-  Visible visible_part(const Receiver& r, const Vec3& vd, bool& any_shadow) const {
-    Visible vis;
+  // What viewpoint v casts on receiver r (exact; every predicate is CGAL's filtered exact
+  // arithmetic on lazy numbers built from the double inputs, no epsilon). Each scene vertex is
+  // projected once per (receiver, viewpoint); a cut of an occluder edge by the receiver plane is
+  // built once for both triangles sharing that edge, so that their common shadow edge cancels.
+  ShadowSet shadows(const Receiver& r, const Vec3& vd) const {
+    ShadowSet out;
     const Q3 v = q3(vd);
     const IK::Point_3 vk(vd[0], vd[1], vd[2]);
-    const IK::Triangle_3& RT0 = tris[r.t];
-    const CGAL::Orientation vside = CGAL::orientation(RT0[0], RT0[1], RT0[2], vk);
+    const IK::Triangle_3& RT = tris[r.t];
+    const CGAL::Orientation vside = CGAL::orientation(RT[0], RT[1], RT[2], vk);
     const Q sv = r.frame.side(v);
     if (sv == 0) {  // the viewpoint is in the receiver's plane: seen edge-on, nothing visible
-      vis.kind = Visible::None;
-      return vis;
+      out.hides_all = true;
+      return out;
     }
     const int sside = sgn(sv);
-    // Pyramid conv(v, R): the receiver plane (v's side) and one plane through v per edge.
+    // Pyramid conv(v, cover): the receiver plane (v's side) and one plane through v per edge.
     std::vector<Halfspace> planes;
     const std::size_t n = r.cover3.size();
     for (std::size_t e = 0; e < n; ++e) {
@@ -352,7 +448,6 @@ struct ExactReference::Impl {
         hi[m] = std::max(hi[m], up(p[m]));
       }
     }
-    std::vector<QRing> shadows;
     std::vector<const Halfspace*> all_planes = {&base};
     for (const auto& h : planes) all_planes.push_back(&h);
     std::vector<std::size_t> cands;
@@ -360,6 +455,41 @@ struct ExactReference::Impl {
                                              tris.begin(), cands};
     tree.traversal(PolytopeQuery{}, trav);
     std::sort(cands.begin(), cands.end());
+    if (cands.empty()) return out;
+
+    // Lazy exact numbers of this receiver and viewpoint: the plane N . (q - A) as in r.frame.
+    const int fi = r.frame.i, fj = r.frame.j;
+    const Triangle& rtd = scene.triangles[r.t];
+    const std::array<EFT, 3> A{EFT(rtd[0][0]), EFT(rtd[0][1]), EFT(rtd[0][2])};
+    std::array<EFT, 3> e1, e2;
+    for (int m = 0; m < 3; ++m) {
+      e1[m] = EFT(rtd[1][m]) - A[m];
+      e2[m] = EFT(rtd[2][m]) - A[m];
+    }
+    const std::array<EFT, 3> N{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    auto side = [&](const Vec3& q) {
+      return N[0] * (EFT(q[0]) - A[0]) + N[1] * (EFT(q[1]) - A[1]) + N[2] * (EFT(q[2]) - A[2]);
+    };
+    const EFT sve = side(vd);
+    const EFT vi(vd[fi]), vj(vd[fj]);
+    std::vector<EP2> cover;
+    for (const auto& p : r.cover) cover.push_back(ep2(p));
+    std::vector<EP2> ring;
+    for (const auto& p : r.ring) ring.push_back(ep2(p));
+
+    std::map<Vec3, int> vertex_id;                   // scene vertex -> its projection
+    std::map<std::pair<Vec3, Vec3>, int> cut_id;     // scene edge (its ends, sorted) -> its cut by the plane
+    std::map<Vec3, EFT> side_of;
+    auto side_cached = [&](const Vec3& q) -> const EFT& {
+      auto it = side_of.find(q);
+      if (it == side_of.end()) it = side_of.emplace(q, side(q)).first;
+      return it->second;
+    };
+    auto add_point = [&](EP2 p) {
+      out.points.push_back(std::move(p));
+      return int(out.points.size()) - 1;
+    };
+
     for (std::size_t o : cands) {
       if (o == r.t) continue;
       // Cheap certified rejections first (interval filter; anything undecided goes on to the
@@ -370,66 +500,199 @@ struct ExactReference::Impl {
         return h.eval(od[0]).sup() < 0 && h.eval(od[1]).sup() < 0 && h.eval(od[2]).sup() < 0;
       };
       if (certainly_negative(base)) continue;
-      bool out = false;
+      bool outside = false;
       for (const auto& h : planes)
         if (certainly_negative(h)) {
-          out = true;
+          outside = true;
           break;
         }
-      if (out) continue;
+      if (outside) continue;
       // Exact orientation predicates on the double inputs (CGAL, filtered): degenerate
       // occluders, occluders whose plane contains v, and occluders coplanar with the receiver
       // never block.
       const IK::Triangle_3& OT = tris[o];
-      const IK::Triangle_3& RT = tris[r.t];
-      if (CGAL::collinear(OT[0], OT[1], OT[2])) continue;                    // no area
+      if (CGAL::collinear(OT[0], OT[1], OT[2])) continue;                          // no area
       if (CGAL::orientation(OT[0], OT[1], OT[2], vk) == CGAL::COPLANAR) continue;  // meets (v, p) only at v
-      const auto o0 = CGAL::orientation(RT[0], RT[1], RT[2], OT[0]), o1 = CGAL::orientation(RT[0], RT[1], RT[2], OT[1]),
-                 o2 = CGAL::orientation(RT[0], RT[1], RT[2], OT[2]);
-      if (o0 == CGAL::COPLANAR && o1 == CGAL::COPLANAR && o2 == CGAL::COPLANAR) continue;  // coplanar with the receiver
-      if (o0 == -vside && o1 == -vside && o2 == -vside) continue;  // entirely behind the receiver plane
-      QTri ot = qtri(o);
-      std::vector<Q3> poly = {ot[0], ot[1], ot[2]};
-      poly = clip3(poly, base);
-      if (poly.size() < 3) continue;
-      // Central projection from v onto the receiver plane: p = v + (q - v) s(v) / (s(v) - s(q)).
-      // Inside the pyramid over the cover, s(q) lies between 0 and s(v) and equals s(v) only at
-      // v, which is not on the occluder (its plane does not contain v): the division is safe.
-      for (const auto& h : planes) {
-        if (poly.size() < 3) break;
-        poly = clip3(poly, h);
+      CGAL::Orientation os[3];
+      for (int k = 0; k < 3; ++k) os[k] = CGAL::orientation(RT[0], RT[1], RT[2], OT[k]);
+      if (os[0] == CGAL::COPLANAR && os[1] == CGAL::COPLANAR && os[2] == CGAL::COPLANAR) continue;  // coplanar with the receiver
+      if (os[0] == -vside && os[1] == -vside && os[2] == -vside) continue;  // entirely behind the receiver plane
+      // Does the occluder stay strictly below v's level (0 <= s(q) < s(v) on v's side)? Then
+      // its part in front of the receiver plane projects from v as a whole, with no clipping by
+      // the pyramid: the arrangement restricts shadows to the receiver.
+      bool below = true;
+      for (int k = 0; k < 3 && below; ++k)
+        if (os[k] == vside) below = CGAL::sign(sve - side_cached(od[k])) == CGAL::Sign(sside);
+      std::vector<int> poly;  // point ids, in the occluder's vertex order
+      if (below) {
+        int vid[3];
+        for (int k = 0; k < 3; ++k) {
+          auto it = vertex_id.find(od[k]);
+          if (it == vertex_id.end()) {
+            EP2 p;
+            if (os[k] == CGAL::COPLANAR) {
+              p = EP2(EFT(od[k][fi]), EFT(od[k][fj]));  // on the plane: its own projection
+            } else if (os[k] == vside) {
+              // Central projection from v: p = v + (q - v) s(v) / (s(v) - s(q)); s(q) < s(v).
+              const EFT ratio = sve / (sve - side_cached(od[k]));
+              p = EP2(vi + (EFT(od[k][fi]) - vi) * ratio, vj + (EFT(od[k][fj]) - vj) * ratio);
+            }  // behind: never projected (cut away below)
+            it = vertex_id.emplace(od[k], os[k] == -vside ? -1 : add_point(p)).first;
+          }
+          vid[k] = it->second;
+        }
+        // The part on v's side of the receiver plane (Sutherland-Hodgman, one plane).
+        auto key = [&](int k) { return vertex_id.find(od[k])->first; };
+        for (int k = 0; k < 3; ++k) {
+          const int l = (k + 1) % 3;
+          if (os[k] != -vside) poly.push_back(vid[k]);
+          if ((os[k] == vside && os[l] == -vside) || (os[k] == -vside && os[l] == vside)) {
+            // The edge's cut by the plane: q = p + (r - p) s(p) / (s(p) - s(r)), on the plane.
+            const Vec3 &P = key(k), &R = key(l);
+            const std::pair<Vec3, Vec3> pr = P < R ? std::make_pair(P, R) : std::make_pair(R, P);
+            auto it = cut_id.find(pr);
+            if (it == cut_id.end()) {
+              const EFT& sp = side_cached(pr.first);
+              const EFT& sr = side_cached(pr.second);
+              const EFT t = sp / (sp - sr);
+              const EP2 c(EFT(pr.first[fi]) + (EFT(pr.second[fi]) - EFT(pr.first[fi])) * t,
+                          EFT(pr.first[fj]) + (EFT(pr.second[fj]) - EFT(pr.first[fj])) * t);
+              it = cut_id.emplace(pr, add_point(c)).first;
+            }
+            poly.push_back(it->second);
+          }
+        }
+      } else {
+        // Crosses v's level: clip by the pyramid in 3-D (exact rationals), then project.
+        QTri ot = qtri(o);
+        std::vector<Q3> p3 = {ot[0], ot[1], ot[2]};
+        p3 = clip3(p3, base);
+        for (const auto& h : planes) {
+          if (p3.size() < 3) break;
+          p3 = clip3(p3, h);
+        }
+        if (p3.size() < 3) continue;
+        // Inside the pyramid s(q) lies between 0 and s(v) and equals s(v) only at v, which is
+        // not on the occluder (its plane does not contain v): the division is safe.
+        for (const auto& q : p3) {
+          const Q ratio = sv / (sv - r.frame.side(q));
+          poly.push_back(add_point(ep2({v[fi] + (q[fi] - v[fi]) * ratio, v[fj] + (q[fj] - v[fj]) * ratio})));
+        }
       }
-      if (poly.size() < 3) continue;
-      QRing sh;
-      for (const auto& q : poly) {
-        Q sq = r.frame.side(q);
-        Q ratio = sv / (sv - sq);
-        sh.push_back({v[r.frame.i] + (q[r.frame.i] - v[r.frame.i]) * ratio,
-                      v[r.frame.j] + (q[r.frame.j] - v[r.frame.j]) * ratio});
+      // Drop repeated ids, then the orientation (exact sign of the area).
+      std::vector<int> ids;
+      for (int id : poly)
+        if (ids.empty() || ids.back() != id) ids.push_back(id);
+      while (ids.size() > 1 && ids.front() == ids.back()) ids.pop_back();
+      if (ids.size() < 3) continue;
+      EFT a2 = 0;
+      for (std::size_t k = 0; k < ids.size(); ++k) {
+        const EP2 &a = out.points[std::size_t(ids[k])], &b = out.points[std::size_t(ids[(k + 1) % ids.size()])];
+        a2 += a.x() * b.y() - a.y() * b.x();
       }
-      sh = simplify_ring(sh);
-      if (sh.empty()) continue;
-      Q a2 = ring_area2(sh);
-      if (a2 == 0) continue;
-      if (a2 < 0) std::reverse(sh.begin(), sh.end());
+      const CGAL::Sign sa = CGAL::sign(a2);
+      if (sa == CGAL::ZERO) continue;  // seen edge-on: no area
+      if (sa == CGAL::NEGATIVE) std::reverse(ids.begin(), ids.end());
+      std::vector<EP2> sh;
+      for (int id : ids) sh.push_back(out.points[std::size_t(id)]);
+      if (!overlap_with_area(sh, cover)) continue;  // its shadow misses the receiver's cover
+      out.any = true;
       // A convex shadow that contains every receiver vertex hides the whole receiver.
-      if (contains_all(sh, r.ring)) {
-        any_shadow = true;
-        vis.kind = Visible::None;
-        return vis;
+      bool covers = true;
+      for (std::size_t e = 0; e < sh.size() && covers; ++e)
+        for (const EP2& p : ring)
+          if (orient(sh[e], sh[(e + 1) % sh.size()], p) < 0) {
+            covers = false;
+            break;
+          }
+      if (covers) {
+        out.hides_all = true;
+        out.net.clear();
+        return out;
       }
-      shadows.push_back(std::move(sh));
+      out.add_ring(ids);
     }
-    if (shadows.empty()) return vis;  // All
-    any_shadow = true;
-    std::vector<Polygon2> polys;
-    for (const auto& s : shadows) polys.push_back(to_cgal(s));
-    PolySet shadow;
-    shadow.join(polys.begin(), polys.end());
-    vis.set = PolySet(to_cgal(r.ring));
-    vis.set.difference(shadow);
-    vis.kind = vis.set.is_empty() ? Visible::None : Visible::Some;
-    return vis;
+    return out;
+  }
+
+  // The parts of receiver r that no shadow of `sets` covers (visible, into `vis`) and, when `hid`
+  // is given, the parts that some shadow covers (into `hid`): one arrangement of the receiver's
+  // boundary and the surviving shadow edges, faces labelled by winding numbers.
+  void split_receiver(const Receiver& r, const std::vector<const ShadowSet*>& sets, const Q3& x, const Q3& invh,
+                      bool keep, Domain* vis, Domain* hid) const {
+    bool none = true;
+    for (const ShadowSet* s : sets) {
+      if (s->hides_all) {
+        if (hid) integrate(r.frame, {r.ring}, x, invh, r.t, keep, *hid);
+        return;
+      }
+      none = none && s->no_edges();
+    }
+    if (none) {
+      if (vis) integrate(r.frame, {r.ring}, x, invh, r.t, keep, *vis);
+      return;
+    }
+    std::vector<ArrCurve> curves;
+    std::vector<EP2> ring;
+    for (const auto& p : r.ring) ring.push_back(ep2(p));
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+      const EP2 &a = ring[k], &b = ring[(k + 1) % ring.size()];
+      const int d = CGAL::compare_xy(a, b) == CGAL::SMALLER ? 1 : -1;  // ccw: inside on the left
+      curves.emplace_back(SharedEndpointTraits::X_monotone_curve_2(a, b), Winding{0, d});
+    }
+    for (const ShadowSet* s : sets) s->curves(curves);
+    Arrangement arr;
+    CGAL::insert(arr, curves.begin(), curves.end());
+    // Winding numbers by a breadth-first walk from the unbounded face (winding 0, 0).
+    std::vector<Arrangement::Face_handle> queue{arr.unbounded_face()};
+    arr.unbounded_face()->data().region = Region::Outside;
+    auto visit = [&](Arrangement::Face_handle f, Arrangement::Ccb_halfedge_circulator c) {
+      const auto first = c;
+      do {
+        Arrangement::Face_handle g = c->twin()->face();
+        if (g->data().region == Region::Unset) {
+          const Winding& w = c->curve().data();
+          const int sgn_dir = c->direction() == CGAL::ARR_LEFT_TO_RIGHT ? -1 : 1;
+          FaceLabel& L = g->data();
+          L.shadow = f->data().shadow + sgn_dir * w.shadow;
+          L.receiver = f->data().receiver + sgn_dir * w.receiver;
+          L.region = L.receiver == 0 ? Region::Outside : (L.shadow == 0 ? Region::Visible : Region::Hidden);
+          queue.push_back(g);
+        }
+      } while (++c != first);
+    };
+    for (std::size_t qi = 0; qi < queue.size(); ++qi) {
+      Arrangement::Face_handle f = queue[qi];
+      for (auto c = f->outer_ccbs_begin(); c != f->outer_ccbs_end(); ++c) visit(f, *c);
+      for (auto c = f->inner_ccbs_begin(); c != f->inner_ccbs_end(); ++c) visit(f, *c);
+    }
+    // Remove the edges between faces of one region, so that each face is one whole piece.
+    std::vector<Arrangement::Halfedge_handle> merge;
+    for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e)
+      if (e->face()->data().region == e->twin()->face()->data().region) merge.push_back(e);
+    for (auto e : merge) arr.remove_edge(e);
+    auto ring_of = [](Arrangement::Ccb_halfedge_const_circulator c) {
+      QRing q;
+      const auto first = c;
+      do {
+        const EP2& p = c->source()->point();
+        q.push_back({Q(CGAL::exact(p.x())), Q(CGAL::exact(p.y()))});
+      } while (++c != first);
+      return simplify_ring(q);
+    };
+    for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
+      const Region g = f->data().region;
+      Domain* d = g == Region::Visible ? vis : g == Region::Hidden ? hid : nullptr;
+      if (!d || f->is_unbounded()) continue;
+      std::vector<QRing> rings;
+      for (auto c = f->outer_ccbs_begin(); c != f->outer_ccbs_end(); ++c) rings.push_back(ring_of(*c));
+      if (rings.empty() || rings[0].empty()) continue;
+      for (auto c = f->inner_ccbs_begin(); c != f->inner_ccbs_end(); ++c) {
+        QRing h = ring_of(*c);
+        if (!h.empty()) rings.push_back(std::move(h));
+      }
+      integrate(r.frame, rings, x, invh, r.t, keep, *d);
+    }
   }
 
   // Clips every candidate triangle to the box lo..hi.
@@ -582,64 +845,49 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
     res.skipped.push_back("observer: no observer given");
   } else {
     const Vec3 y = *yd;
-    res.observer.emplace();
-    // Receivers are independent: their visible parts are computed in parallel (CGAL's lazy
-    // exact numbers are thread-safe in 5.5), then integrated in receiver order. Exact sums do
-    // not depend on the order anyway.
-    if (opt.hidden) res.hidden.emplace();
-    std::vector<Visible> vy(rs.size());
-    std::vector<char> shadowed(rs.size(), 0);
-    tbb::parallel_for(std::size_t(0), rs.size(), [&](std::size_t i) {
-      bool any = false;
-      vy[i] = impl_->visible_part(rs[i], y, any);
-      shadowed[i] = any;
+    // Receivers are independent: their shadows and visible parts are computed in parallel (CGAL's
+    // lazy exact numbers are thread-safe in 5.5), each into its own domain, and gathered in
+    // receiver order, so that the result does not depend on the number of threads.
+    const std::size_t nr = rs.size();
+    std::vector<ShadowSet> sy(nr);
+    std::vector<Domain> dy(nr), dh(opt.hidden ? nr : 0);
+    tbb::parallel_for(std::size_t(0), nr, [&](std::size_t i) {
+      sy[i] = impl_->shadows(rs[i], y);
+      impl_->split_receiver(rs[i], {&sy[i]}, x, invh, opt.keep_pieces, &dy[i], opt.hidden ? &dh[i] : nullptr);
     });
-    const bool any_y = std::find(shadowed.begin(), shadowed.end(), 1) != shadowed.end();
-    for (std::size_t i = 0; i < rs.size(); ++i) {
-      if (vy[i].kind == Visible::All)
-        impl_->integrate(rs[i].frame, {rs[i].ring}, x, invh, rs[i].t, opt.keep_pieces, *res.observer);
-      else if (vy[i].kind == Visible::Some)
-        impl_->integrate_set(rs[i], vy[i].set, x, invh, opt.keep_pieces, *res.observer);
-      // Hidden: the receiver minus its visible set (exact difference), all of it when none is seen.
-      if (opt.hidden && vy[i].kind == Visible::None)
-        impl_->integrate(rs[i].frame, {rs[i].ring}, x, invh, rs[i].t, opt.keep_pieces, *res.hidden);
-      else if (opt.hidden && vy[i].kind == Visible::Some) {
-        PolySet h(to_cgal(rs[i].ring));
-        h.difference(vy[i].set);
-        impl_->integrate_set(rs[i], h, x, invh, opt.keep_pieces, *res.hidden);
+    auto gather = [](const std::vector<Domain>& parts, Domain& d) {
+      for (const auto& p : parts) {
+        d.factor.add(p.factor);
+        d.area.add(p.area);
+        d.pieces.insert(d.pieces.end(), p.pieces.begin(), p.pieces.end());
       }
+    };
+    res.observer.emplace();
+    gather(dy, *res.observer);
+    if (opt.hidden) {
+      res.hidden.emplace();
+      gather(dh, *res.hidden);
     }
+    const bool any_y = std::any_of(sy.begin(), sy.end(), [](const ShadowSet& s) { return s.any; });
     if (!any_y) res.skipped.push_back("observer_visibility: no occluder meets the pyramid of any receiver");
     if (ancestors.empty()) res.skipped.push_back("ancestors: none given");
     else if (!opt.ancestors) res.skipped.push_back("ancestors: not asked for");
     else {
       for (std::size_t j = 0; j < ancestors.size(); ++j) {
         const Vec3& a = ancestors[j];
-        Domain d;
-        // V(y, x, a) on each receiver: D(y) on it, intersected with what a sees of it.
-        std::vector<Visible> va(rs.size());
-        std::fill(shadowed.begin(), shadowed.end(), 0);
-        tbb::parallel_for(std::size_t(0), rs.size(), [&](std::size_t i) {
-          if (vy[i].kind == Visible::None) {
-            va[i].kind = Visible::None;
-            return;
-          }
-          bool any = false;
-          va[i] = impl_->visible_part(rs[i], a, any);
-          shadowed[i] = any;
-          if (va[i].kind == Visible::All) {
-            va[i] = vy[i];
-          } else if (va[i].kind == Visible::Some && vy[i].kind == Visible::Some) {
-            va[i].set.intersection(vy[i].set);
-            if (va[i].set.is_empty()) va[i].kind = Visible::None;
-          }
+        // V(y, x, a) on each receiver: what neither y's nor a's shadows cover.
+        std::vector<Domain> da(nr);
+        std::vector<char> shadowed(nr, 0);
+        tbb::parallel_for(std::size_t(0), nr, [&](std::size_t i) {
+          if (sy[i].hides_all || dy[i].area.is_zero()) return;  // y sees nothing of it
+          const ShadowSet sa = impl_->shadows(rs[i], a);
+          shadowed[i] = sa.any;
+          if (sa.hides_all) return;
+          if (sa.no_edges()) da[i] = dy[i];  // a sees all of it: V(y, x, a) is D(y, x) there
+          else impl_->split_receiver(rs[i], {&sy[i], &sa}, x, invh, opt.keep_pieces, &da[i], nullptr);
         });
-        for (std::size_t i = 0; i < rs.size(); ++i) {
-          if (va[i].kind == Visible::All)
-            impl_->integrate(rs[i].frame, {rs[i].ring}, x, invh, rs[i].t, opt.keep_pieces, d);
-          else if (va[i].kind == Visible::Some)
-            impl_->integrate_set(rs[i], va[i].set, x, invh, opt.keep_pieces, d);
-        }
+        Domain d;
+        gather(da, d);
         if (std::find(shadowed.begin(), shadowed.end(), 1) == shadowed.end())
           res.skipped.push_back("ancestor_visibility[" + std::to_string(j) + "]: no occluder meets the pyramid of any receiver");
         res.ancestors.push_back(std::move(d));

@@ -5,9 +5,11 @@
 #include <gmpxx.h>
 
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "vkd/exact_number.h"
+#include "vkd/mpfr_interval.h"
 #include "vkd/plane_frame.h"
 #include "vkd/polygon_integral.h"
 
@@ -41,6 +43,63 @@ inline void integrate_rings(const PlaneFrame<mpq_class>& f, const std::vector<st
   const Q v[3] = {f.N[0], f.N[1], f.N[2]};
   if (kern > 0) factor.add_times_norm(kern, v);
   if (ar > 0) area.add_times_norm(ar, v);
+}
+
+/// The same as integrate_rings, with the kernel integral deferred: the closed form is evaluated
+/// now in outward-rounded MPFR interval arithmetic (192 bits) on the exact vertices, a certified
+/// enclosure of the exact value, and exactly (as integrate_rings does) only if a rounding or a
+/// comparison needs it (exact_number.h). The area is exact at once (it is cheap). `geom` must
+/// outlive nothing: it is shared by the deferred computation.
+inline void integrate_rings_deferred(std::shared_ptr<const ExactPieceGeometry> geom, const std::array<mpq_class, 3>& x,
+                                     const std::array<mpq_class, 3>& invh, SqrtSum& factor, SqrtSum& area) {
+  using Q = mpq_class;
+  using I = MpfrInterval<192>;
+  const PlaneFrame<Q>& f = geom->frame;
+  const auto& rings = geom->rings;
+  if (rings.empty() || rings[0].empty()) return;
+  // Exact area: sum of the fan determinants / 2.
+  Q ar = 0;
+  const Pt2<Q> o = rings[0][0];
+  for (const auto& r : rings)
+    for (std::size_t e = 0; e < r.size() && r.size() >= 3; ++e) ar += cross2(o, r[e], r[(e + 1) % r.size()]);
+  ar /= 2;
+  // The kernel integral as an enclosure: inputs converted outward, every operation outward.
+  const I alpha(f.alpha), beta(f.beta), gamma(f.gamma);
+  const I xi[3] = {I(x[0]), I(x[1]), I(x[2])}, hi[3] = {I(invh[0]), I(invh[1]), I(invh[2])};
+  auto to_u = [&](const Pt2<I>& p) {
+    std::array<I, 3> P;
+    P[f.i] = p[0];
+    P[f.j] = p[1];
+    P[f.k] = alpha * p[0] + beta * p[1] + gamma;
+    return std::array<I, 3>{(P[0] - xi[0]) * hi[0], (P[1] - xi[1]) * hi[1], (P[2] - xi[2]) * hi[2]};
+  };
+  RingIntegral<I> ri;
+  const Pt2<I> oi{I(o[0]), I(o[1])};
+  for (const auto& r : rings) {
+    std::vector<Pt2<I>> ring;
+    ring.reserve(r.size());
+    for (const auto& p : r) ring.push_back({I(p[0]), I(p[1])});
+    add_ring(ri, ring, oi, to_u);
+  }
+  Q nk = f.N[f.k] < 0 ? Q(-f.N[f.k]) : f.N[f.k];
+  const Q v[3] = {f.N[0], f.N[1], f.N[2]};
+  const I& K = ri.kernel;
+  if (!(mpfr_zero_p(K.lo()) && mpfr_zero_p(K.hi()))) {
+    std::array<Q, 3> xc = x, hc = invh;
+    auto c = std::make_shared<const DeferredRational>(K.lo(), K.hi(), [geom, xc, hc] {
+      RingIntegral<Q> re;
+      const PlaneFrame<Q>& fr = geom->frame;
+      auto to_uq = [&](const Pt2<Q>& p) {
+        std::array<Q, 3> P = fr.lift(p);
+        return std::array<Q, 3>{(P[0] - xc[0]) * hc[0], (P[1] - xc[1]) * hc[1], (P[2] - xc[2]) * hc[2]};
+      };
+      const Pt2<Q> o0 = geom->rings[0][0];
+      for (const auto& r : geom->rings) add_ring(re, r, o0, to_uq);
+      return Q(re.kernel);
+    });
+    factor.add_times_norm(Q(27, 64) / nk, std::move(c), v);
+  }
+  if (ar > 0) area.add_times_norm(ar / nk, v);
 }
 
 }  // namespace vkd

@@ -51,7 +51,16 @@ struct Mpfr {
   Mpfr& operator=(const Mpfr&) = delete;
 };
 
-// lo <= value <= hi at precision p (every term is >= 0, so directed roundings bound the sum).
+}  // namespace
+
+// lo <= value <= hi at precision p (every exact term is >= 0, so directed roundings bound the
+// sum; a deferred term m c sqrt(n) enters by its enclosure of c, whatever its sign).
+struct SqrtSumEval {
+  static void run(const SqrtSum& s, mpfr_prec_t p, Mpfr& lo, Mpfr& hi);
+};
+
+namespace {
+
 void eval(const std::map<mpz_class, mpq_class>& terms, mpfr_prec_t p, Mpfr& lo, Mpfr& hi) {
   mpfr_set_zero(lo.v, 1);
   mpfr_set_zero(hi.v, 1);
@@ -70,6 +79,76 @@ void eval(const std::map<mpz_class, mpq_class>& terms, mpfr_prec_t p, Mpfr& lo, 
 }
 
 }  // namespace
+
+void SqrtSumEval::run(const SqrtSum& s, mpfr_prec_t p, Mpfr& lo, Mpfr& hi) {
+  eval(s.terms_, p, lo, hi);
+  Mpfr sl(p), sh(p), ml(p), mh(p), t(p);
+  for (const auto& d : s.deferred_) {
+    mpfr_set_z(sl.v, d.radicand.get_mpz_t(), MPFR_RNDD);
+    mpfr_sqrt(sl.v, sl.v, MPFR_RNDD);
+    mpfr_set_z(sh.v, d.radicand.get_mpz_t(), MPFR_RNDU);
+    mpfr_sqrt(sh.v, sh.v, MPFR_RNDU);
+    mpfr_set_q(ml.v, d.m.get_mpq_t(), MPFR_RNDD);
+    mpfr_set_q(mh.v, d.m.get_mpq_t(), MPFR_RNDU);
+    // lower bound of m c sqrt(n) with m, sqrt(n) > 0 and c >= c_lo
+    const bool lpos = mpfr_sgn(d.c->lo()) >= 0;
+    mpfr_mul(t.v, lpos ? ml.v : mh.v, d.c->lo(), MPFR_RNDD);
+    mpfr_mul(t.v, t.v, lpos ? sl.v : sh.v, MPFR_RNDD);
+    mpfr_add(lo.v, lo.v, t.v, MPFR_RNDD);
+    const bool hpos = mpfr_sgn(d.c->hi()) >= 0;
+    mpfr_mul(t.v, hpos ? mh.v : ml.v, d.c->hi(), MPFR_RNDU);
+    mpfr_mul(t.v, t.v, hpos ? sh.v : sl.v, MPFR_RNDU);
+    mpfr_add(hi.v, hi.v, t.v, MPFR_RNDU);
+  }
+}
+
+DeferredRational::DeferredRational(mpfr_srcptr lo, mpfr_srcptr hi, std::function<mpq_class()> compute)
+    : compute_(std::move(compute)) {
+  mpfr_init2(lo_, mpfr_get_prec(lo));
+  mpfr_init2(hi_, mpfr_get_prec(hi));
+  mpfr_set(lo_, lo, MPFR_RNDD);
+  mpfr_set(hi_, hi, MPFR_RNDU);
+}
+
+DeferredRational::~DeferredRational() {
+  mpfr_clear(lo_);
+  mpfr_clear(hi_);
+}
+
+const mpq_class& DeferredRational::exact() const {
+  std::call_once(once_, [&] { value_ = compute_(); });
+  return value_;
+}
+
+void SqrtSum::materialize() const {
+  for (const auto& d : deferred_) {
+    const mpq_class& c = d.c->exact();
+    if (c < 0) throw std::logic_error("SqrtSum: negative deferred term");
+    if (c != 0) terms_[d.radicand] += d.m * c;
+  }
+  deferred_.clear();
+}
+
+bool SqrtSum::is_zero() const {
+  for (const auto& d : deferred_)
+    if (mpfr_sgn(d.c->lo()) <= 0) {  // the enclosure does not show it positive: decide exactly
+      materialize();
+      break;
+    }
+  return terms_.empty() && deferred_.empty();
+}
+
+void SqrtSum::add_times_norm(const mpq_class& m, std::shared_ptr<const DeferredRational> c, const mpq_class v[3]) {
+  if (m <= 0) throw std::logic_error("SqrtSum: non-positive multiplier");
+  const mpq_class r = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  if (r == 0) return;
+  mpz_class n = r.get_num() * r.get_den();
+  mpz_class s = 1;
+  reduce_radicand(n, s);
+  mpq_class mult = m * mpq_class(s, r.get_den());
+  mult.canonicalize();
+  deferred_.push_back({n, mult, std::move(c)});
+}
 
 double round_to_double(const mpq_class& q) {
   Mpfr v(53);
@@ -95,9 +174,12 @@ void SqrtSum::add_times_norm(const mpq_class& c, const mpq_class v[3]) {
 
 void SqrtSum::add(const SqrtSum& o) {
   for (const auto& [m, c] : o.terms_) terms_[m] += c;
+  deferred_.insert(deferred_.end(), o.deferred_.begin(), o.deferred_.end());
 }
 
 bool SqrtSum::termwise_le(const SqrtSum& o) const {
+  materialize();
+  o.materialize();
   for (const auto& [m, c] : terms_) {
     auto it = o.terms_.find(m);
     if (it == o.terms_.end() ? c > 0 : c > it->second) return false;
@@ -106,6 +188,13 @@ bool SqrtSum::termwise_le(const SqrtSum& o) const {
 }
 
 double SqrtSum::to_double() const {
+  if (!deferred_.empty()) {  // first by the enclosures alone
+    Mpfr lo(128), hi(128);
+    SqrtSumEval::run(*this, 128, lo, hi);
+    double a = mpfr_get_d(lo.v, MPFR_RNDN), b = mpfr_get_d(hi.v, MPFR_RNDN);
+    if (a == b && mpfr_sgn(lo.v) >= 0) return a;
+    materialize();
+  }
   if (terms_.empty()) return 0.0;
   for (mpfr_prec_t p = 128; p <= (1 << 20); p *= 2) {
     Mpfr lo(p), hi(p);
@@ -118,17 +207,28 @@ double SqrtSum::to_double() const {
 
 void SqrtSum::bounds(double& lo_d, double& hi_d) const {
   Mpfr lo(128), hi(128);
-  eval(terms_, 128, lo, hi);
+  SqrtSumEval::run(*this, 128, lo, hi);
   lo_d = mpfr_get_d(lo.v, MPFR_RNDD);
   hi_d = mpfr_get_d(hi.v, MPFR_RNDU);
 }
 
 std::string SqrtSum::to_decimal(int digits) const {
   if (digits < 1 || digits > 100) throw std::invalid_argument("digits must be in 1..100");
-  if (terms_.empty()) return "0";
+  // The first pass uses the deferred terms' enclosures; if it does not decide, they are computed
+  // exactly and the refinement goes on as for an exact sum.
+  bool first = !deferred_.empty();
+  if (!first && terms_.empty()) return "0";
   for (mpfr_prec_t p = 64 + mpfr_prec_t(digits * 3.33); p <= (1 << 20); p *= 2) {
     Mpfr lo(p), hi(p);
-    eval(terms_, p, lo, hi);
+    if (first) SqrtSumEval::run(*this, p, lo, hi);
+    else eval(terms_, p, lo, hi);
+    if (first && (mpfr_sgn(lo.v) <= 0)) {  // not certainly positive: decide exactly
+      materialize();
+      first = false;
+      if (terms_.empty()) return "0";
+      p /= 2;
+      continue;
+    }
     mpfr_exp_t elo, ehi;
     char* slo = mpfr_get_str(nullptr, &elo, 10, digits, lo.v, MPFR_RNDN);
     char* shi = mpfr_get_str(nullptr, &ehi, 10, digits, hi.v, MPFR_RNDN);
@@ -143,6 +243,12 @@ std::string SqrtSum::to_decimal(int digits) const {
       long e = long(elo) - 1;
       if (e != 0) out += "e" + std::to_string(e);
       return out;
+    }
+    if (first) {  // the enclosures did not decide: compute the deferred terms exactly, same p again
+      materialize();
+      first = false;
+      if (terms_.empty()) return "0";
+      p /= 2;
     }
   }
   throw std::runtime_error("SqrtSum::to_decimal: could not round (value on a rounding boundary?)");

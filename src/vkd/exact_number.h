@@ -1,11 +1,35 @@
 // exact_number.h: exact sums of rational multiples of square roots, and their correct rounding.
 #pragma once
 #include <gmpxx.h>
+#include <mpfr.h>
 
+#include <functional>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <string>
+#include <vector>
 
 namespace vkd {
+
+/// A rational known now by a certified enclosure lo <= c <= hi (two MPFR numbers) and exactly on
+/// demand: `exact()` runs the given computation once (thread-safe) and keeps its result.
+class DeferredRational {
+ public:
+  DeferredRational(mpfr_srcptr lo, mpfr_srcptr hi, std::function<mpq_class()> compute);
+  ~DeferredRational();
+  DeferredRational(const DeferredRational&) = delete;
+  DeferredRational& operator=(const DeferredRational&) = delete;
+  mpfr_srcptr lo() const { return lo_; }
+  mpfr_srcptr hi() const { return hi_; }
+  const mpq_class& exact() const;
+
+ private:
+  mpfr_t lo_, hi_;
+  std::function<mpq_class()> compute_;
+  mutable std::once_flag once_;
+  mutable mpq_class value_;
+};
 
 /// An exact non-negative real  sum_m c_m sqrt(m)  with rational c_m >= 0 and integer radicands
 /// m >= 1 (small square factors removed). Every factor and area vkd computes is of this form: each
@@ -16,16 +40,28 @@ class SqrtSum {
   void add(const mpq_class& c, const mpq_class& r);
   /// Adds c |v| for the rational vector v (its Euclidean length, exactly as a radical).
   void add_times_norm(const mpq_class& c, const mpq_class v[3]);
+  /// Adds m c |v| for an exact rational m > 0 and a rational c >= 0 known by its enclosure: c is
+  /// computed exactly only when the enclosures do not decide a rounding, or when an exact
+  /// comparison (==, termwise_le, terms(), an undecided is_zero()) asks for it.
+  void add_times_norm(const mpq_class& m, std::shared_ptr<const DeferredRational> c, const mpq_class v[3]);
   void add(const SqrtSum& o);
-  bool is_zero() const { return terms_.empty(); }
+  bool is_zero() const;
   /// Coefficient-wise <= : a sufficient (not necessary) exact test of  this <= o.
   bool termwise_le(const SqrtSum& o) const;
-  bool operator==(const SqrtSum& o) const { return terms_ == o.terms_; }
+  bool operator==(const SqrtSum& o) const {
+    materialize();
+    o.materialize();
+    return terms_ == o.terms_;
+  }
   bool operator!=(const SqrtSum& o) const { return !(*this == o); }
-  const std::map<mpz_class, mpq_class>& terms() const { return terms_; }
+  const std::map<mpz_class, mpq_class>& terms() const {
+    materialize();
+    return terms_;
+  }
 
   /// The exact value correctly rounded to the nearest double (intervals in MPFR, refined until
-  /// both ends round alike). \warning exactness ends here: this is the one rounding.
+  /// both ends round alike; deferred terms enter by their enclosures first, and are computed
+  /// exactly only if those do not decide). \warning exactness ends here: this is the one rounding.
   double to_double() const;
   /// The exact value correctly rounded to `digits` significant decimal digits (1..100), as a JSON
   /// number "d.ddde-N". Computed by MPFR interval bounds refined until both ends agree.
@@ -34,7 +70,16 @@ class SqrtSum {
   void bounds(double& lo, double& hi) const;
 
  private:
-  std::map<mpz_class, mpq_class> terms_;
+  struct Deferred {
+    mpz_class radicand;  // reduced, as the keys of terms_
+    mpq_class m;         // exact multiplier (> 0), the radicand's square factors included
+    std::shared_ptr<const DeferredRational> c;
+  };
+  void materialize() const;  // moves every deferred term into terms_, exactly
+  // Both are mutable: materializing changes the representation, never the value.
+  mutable std::map<mpz_class, mpq_class> terms_;
+  mutable std::vector<Deferred> deferred_;
+  friend struct SqrtSumEval;
 };
 
 /// A rational rounded to the nearest double (ties to even), via MPFR. (mpq_class::get_d()

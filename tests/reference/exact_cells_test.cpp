@@ -1,5 +1,6 @@
 // Tests of the hidden domain and of split_cells (reference/vkd/exact_cells.h), on cases/occlusion:
 // exact identities (hidden + observer == full as SqrtSums, cells sum to pieces) and closed forms.
+#include <algorithm>
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -159,12 +160,16 @@ TEST_CASE("checkerboard occluders: shadows touching at vertices, hidden area in 
   CHECK(r.observer->area == rational(64 - n, 64));
   CHECK(sum(r.hidden->factor, r.observer->factor) == r.full.factor);
   CHECK(r.ancestors[0].factor == r.observer->factor);
-  bool holes = false;
+  // The visible floor touches itself at the shadows' corners. The exact engine's arrangement
+  // gives each connected open region its own piece (regions that touch only at a vertex are
+  // separate pieces); Polygon_set_2 used to give one piece with touching holes. Either way the
+  // cells must sum exactly to the pieces and the pieces to the domain.
   for (Domain* d : {&r.full, &*r.observer, &*r.hidden, &r.ancestors[0]}) {
     split_cells(*d, k, {0, 0, 0});
-    SqrtSum da, df;
+    SqrtSum da, df, pa, pf;
     for (const auto& p : d->pieces) {
-      holes = holes || p.rings.size() > 1;
+      pa.add(p.area);
+      pf.add(p.kernel_integral);
       for (const auto& cell : p.cells) {
         da.add(cell.area);
         df.add(cell.kernel_integral);
@@ -172,6 +177,36 @@ TEST_CASE("checkerboard occluders: shadows touching at vertices, hidden area in 
     }
     CHECK(da == d->area);
     CHECK(df == d->factor);
+    CHECK(pa == d->area);
+    CHECK(pf == d->factor);
   }
+  CHECK(r.observer->pieces.size() > 1);
+}
+
+TEST_CASE("a shadow inside the receiver is a hole of the visible piece; its cells sum exactly", "[reference][cells]") {
+  // Floor z = 0 (one triangle), a square occluder of side 1/4 at z = 1 above the centre, outside
+  // the box (half-widths 1, 1, 1/2), observer (0, 0, 2): the shadow is the square of side 1/2
+  // (scale 2), strictly inside the floor's part in the box (side 2).
+  Scene s;
+  s.triangles.push_back({{{-10, -10, 0}, {10, -10, 0}, {0, 10, 0}}});
+  const double a = 0.125;
+  s.triangles.push_back({{{-a, -a, 1}, {a, -a, 1}, {a, a, 1}}});
+  s.triangles.push_back({{{-a, -a, 1}, {a, a, 1}, {-a, a, 1}}});
+  ExactReference ref(s);
+  KernelBox k;
+  k.h = {1, 1, 0.5};
+  ExactOptions o;
+  o.keep_pieces = true;
+  o.hidden = true;
+  ExactQueryResult r = ref.query(k, {0, 0, 0}, Vec3{0, 0, 2}, {}, {}, o);
+  CHECK(r.hidden->area == rational(1, 4));
+  CHECK(r.observer->area == rational(4 * 4 - 1, 4));
+  bool holes = false;
+  for (const auto& p : r.observer->pieces) holes = holes || p.rings.size() > 1;
   CHECK(holes);
+  split_cells(*r.observer, k, {0, 0, 0});
+  SqrtSum df;
+  for (const auto& p : r.observer->pieces)
+    for (const auto& cell : p.cells) df.add(cell.kernel_integral);
+  CHECK(df == r.observer->factor);
 }

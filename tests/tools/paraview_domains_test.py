@@ -7,13 +7,15 @@
       `vkd factor --method exact --digits 30` (a code path independent of the VTK files) and,
       for query 0, from closed forms (occlusion_closed_form.py), which vkd factor must match too.
   paraview_domains_test.py screenshot VKD SRC WORK  tools/paraview/open_domains.py headless
-      (xvfb-run) writes a PNG that exists and has more than one colour.
+      (under an Xvfb it starts itself, -displayfd) writes a PNG that exists and has more than one colour.
 Exit 0 pass, 1 fail, 77 skipped (ParaView cannot run here: the reason is printed)."""
+import contextlib
 import json
 import os
 import shutil
 import subprocess
 import sys
+import tempfile
 from decimal import Decimal, getcontext
 from fractions import Fraction
 
@@ -112,10 +114,69 @@ def integrals(vkd, src, work, pvpython):
     print('worst relative error: ParaView area %.2e, kernel_integral sum %.2e' % (worst_area, worst_factor))
 
 
+def wait_ready(number, proc, timeout=120):
+    """Waits until the X server on display `number` completes an X11 connection setup (the
+    12-byte setup request, answered by a reply whose first byte is 1): -displayfd reports the
+    number when the server listens, which can be before it answers under load."""
+    import socket
+    import struct
+    import time
+    t0 = time.time()
+    while True:
+        if proc.poll() is not None:
+            raise RuntimeError('Xvfb exited (%s) before it accepted a connection' % proc.returncode)
+        try:
+            with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as so:
+                so.settimeout(30)
+                so.connect('/tmp/.X11-unix/X' + number)
+                so.sendall(struct.pack('<cxHHHHxx', b'l', 11, 0, 0, 0))
+                if so.recv(1) == b'\x01':
+                    return
+        except OSError:
+            pass
+        if time.time() - t0 > timeout:
+            raise RuntimeError('X server :%s did not accept a connection within %d s' % (number, timeout))
+        time.sleep(0.1)
+
+
+@contextlib.contextmanager
+def xserver(xvfb_bin):
+    """Starts Xvfb on a display it chooses (-displayfd), waits until it is ready, yields ':N' and
+    stops that very process (by the pid it started) afterwards."""
+    rfd, wfd = os.pipe()
+    log = tempfile.TemporaryFile()
+    # -noreset: an X server by default regenerates itself when its last client disconnects, and a
+    # connection made during that reset fails; pvpython opens and closes a display (a capability
+    # check) before it opens the one it renders to, so under load it hit the reset ("bad X server
+    # connection"), with xvfb-run as well. This was the screenshot test's flakiness.
+    proc = subprocess.Popen([xvfb_bin, '-displayfd', str(wfd), '-noreset', '-screen', '0', '1280x1024x24',
+                             '-nolisten', 'tcp'],
+                            pass_fds=(wfd,), stdout=subprocess.DEVNULL, stderr=log)
+    os.close(wfd)
+    try:
+        with os.fdopen(rfd) as f:
+            number = f.readline().strip()  # blocks until the server is up (or has exited: empty)
+        if not number:
+            proc.wait(timeout=30)
+            log.seek(0)
+            err = log.read().decode(errors='replace')
+            raise RuntimeError('Xvfb did not start: %s' % err.strip()[-500:])
+        wait_ready(number, proc)
+        yield ':' + number, proc, log
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+        log.close()
+
+
 def screenshot(vkd, src, work, pvpython):
-    xvfb = shutil.which('xvfb-run')
-    if xvfb is None:
-        print('SKIP: xvfb-run not found (Debian\'s ParaView renders through X only; install xvfb and xauth: tools/setup)')
+    xvfb_bin = shutil.which('Xvfb')
+    if xvfb_bin is None:
+        print('SKIP: Xvfb not found (Debian\'s ParaView renders through X only; install xvfb: tools/setup)')
         sys.exit(SKIP)
     case = os.path.join(src, 'cases', 'occlusion', 'case.json')
     out = os.path.join(work, 'domains-shot')
@@ -127,14 +188,17 @@ def screenshot(vkd, src, work, pvpython):
         png = os.path.join(work, vtm.replace('.vtm', '-%s.png' % show))
         if os.path.exists(png):
             os.remove(png)
-        # xvfb-run -a picks a free display, but two runs starting at once may race for it: start
-        # the search at a display number of our own and retry once, saying so, if X did not come up.
-        args = [xvfb, '-a', '-n', str(100 + os.getpid() % 400), pvpython, script, os.path.join(out, vtm),
-                '--show', show, '--screenshot', png]
-        r = subprocess.run(args, capture_output=True, text=True, timeout=900)
-        if r.returncode != 0 and 'X server' in r.stderr:
-            print('note: X server did not come up (%s); retrying once' % r.stderr.strip().splitlines()[0][:200])
-            r = subprocess.run(args, capture_output=True, text=True, timeout=900)
+        # Our own X server: Xvfb -displayfd picks a free display itself and writes its number only
+        # once it accepts connections, so there is no race for a display number and no fixed wait
+        # (xvfb-run -a raced other X tests for the display and gave up under load).
+        args = [pvpython, script, os.path.join(out, vtm), '--show', show, '--screenshot', png]
+        with xserver(xvfb_bin) as (display, xproc, xlog):
+            env = dict(os.environ, DISPLAY=display)
+            r = subprocess.run(args, capture_output=True, text=True, timeout=900, env=env)
+            if r.returncode != 0:
+                xlog.seek(0)
+                print('X server %s: %s; its log: %s' % (display, 'running' if xproc.poll() is None else
+                      'exited %s' % xproc.returncode, xlog.read().decode(errors='replace')[-2000:]))
         if r.returncode != 0:
             print('open_domains.py failed (exit %d):\n%s' % (r.returncode, r.stderr[-4000:]))
         check('%s: screenshot written' % png, os.path.isfile(png) and os.path.getsize(png) > 0)

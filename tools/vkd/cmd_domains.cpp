@@ -12,6 +12,9 @@
 #include "vkd/exact_cells.h"
 #include "vkd/exact_domains.h"
 
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
 namespace vkd::cli {
 
 namespace {
@@ -20,6 +23,7 @@ struct DomainsOptions {
   std::string case_path;
   std::string out;
   long query = -1;  // -1: all queries
+  int threads = 0;  // 0: TBB's default (all cores)
 };
 
 std::vector<LabelledPoint> query_points(const Case& c, const Query& q) {
@@ -58,9 +62,24 @@ int run_domains(const DomainsOptions& o) {
   eo.hidden = true;
   const std::size_t first = o.query < 0 ? 0 : std::size_t(o.query);
   const std::size_t last = o.query < 0 ? c.queries.size() : first + 1;
+  std::unique_ptr<tbb::global_control> threads;
+  if (o.threads > 0)
+    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
+  // Queries are computed in parallel, a batch at a time (their pieces are kept until written),
+  // and written in order by this thread (the files do not depend on the number of threads).
+  const std::size_t batch = 8;
+  std::vector<ExactQueryResult> results;
   for (std::size_t qi = first; qi < last; ++qi) {
     const Query& q = c.queries[qi];
-    ExactQueryResult r = ref.query(c.kernel, q.x, c.observer, q.ancestors, q.photons, eo);
+    if ((qi - first) % batch == 0) {
+      const std::size_t n = std::min(batch, last - qi);
+      results.assign(n, ExactQueryResult{});
+      tbb::parallel_for(std::size_t(0), n, [&](std::size_t b) {
+        const Query& qb = c.queries[qi + b];
+        results[b] = ref.query(c.kernel, qb.x, c.observer, qb.ancestors, qb.photons, eo);
+      }, tbb::simple_partitioner());
+    }
+    ExactQueryResult& r = results[(qi - first) % batch];
     const std::string name = "query-" + std::to_string(qi);
     fs::create_directories(dir / name);
     std::vector<std::pair<std::string, std::string>> blocks;
@@ -80,6 +99,7 @@ int run_domains(const DomainsOptions& o) {
     blocks.push_back({"scene", "scene.vtp"});
     write_multiblock_vtm((dir / (name + ".vtm")).string(), blocks);
     std::cout << (dir / (name + ".vtm")).string() << "\n";
+    r = ExactQueryResult{};  // its pieces are written: free them
   }
   return 0;
 }
@@ -92,6 +112,8 @@ Command add_domains(CLI::App& app) {
   sub->add_option("case", o->case_path, "case file (JSON)")->required();
   sub->add_option("--out", o->out, "output folder (created): query-I/*.vtp, query-I.vtm, scene.vtp")->required();
   sub->add_option("--query", o->query, "only query I (0-based; default: all)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--threads", o->threads, "worker threads (default: all cores); the files do not depend on it")
+      ->check(CLI::NonNegativeNumber);
   return {sub, [o] { return run_domains(*o); }};
 }
 

@@ -11,6 +11,7 @@
 #include "fast/float_split.h"
 
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 
 namespace vkd::cli {
 
@@ -60,14 +61,22 @@ int run_factor(const FactorOptions& o) {
   ojson j;
   j["method"] = o.method;
   j["queries"] = ojson::array();
+  std::unique_ptr<tbb::global_control> threads;
+  if (o.threads > 0)
+    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
   if (o.method == "exact") {
     ExactReference ref(c.scene);
     ExactOptions eo;
     eo.ancestors = o.sides == "ancestors";
-    for (const auto& q : c.queries) {
+    // Queries are independent: computed in parallel, written in case order (exact results do not
+    // depend on the number of threads; only time_s does).
+    std::vector<ojson> out(c.queries.size());
+    tbb::parallel_for(std::size_t(0), c.queries.size(), [&](std::size_t qi) {
+      const auto& q = c.queries[qi];
       ExactQueryResult r = ref.query(c.kernel, q.x, c.observer, q.ancestors, q.photons, eo);
-      j["queries"].push_back(exact_query_json(r, !q.photons.empty(), o.digits));
-    }
+      out[qi] = exact_query_json(r, !q.photons.empty(), o.digits);
+    }, tbb::simple_partitioner());
+    for (auto& jq : out) j["queries"].push_back(std::move(jq));
   } else if (o.method == "closed-form") {
     for (const auto& q : c.queries) {
       auto t0 = std::chrono::steady_clock::now();
@@ -84,9 +93,6 @@ int run_factor(const FactorOptions& o) {
   // --- further methods ------------------------------------------------------------------------
   else if (auto est = fast::make_estimator(o.method)) {
     if (o.samples < 2) throw InputError("--samples must be at least 2 for method '" + o.method + "' (a stderr needs two)");
-    std::unique_ptr<tbb::global_control> threads;
-    if (o.threads > 0)
-      threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
     fast::EmbreeScene rays(c.scene.triangles);
     const fast::FastScene fs{c.scene.triangles, rays};
     fast::EstimatorSettings set{o.samples, o.seed};
