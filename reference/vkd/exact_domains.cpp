@@ -242,6 +242,11 @@ struct Receiver {
 };
 
 // --- the shadow arrangement ------------------------------------------------------------------
+// The same point object: Epeck points are reference-counted handles, and a shared vertex is one
+// representation. (same(p, q) would pick its generic overload, which compares the
+// addresses of the two handles, not of what they share.)
+bool same(const EP2& p, const EP2& q) { return static_cast<const CGAL::Handle&>(p).identical(q); }
+
 // Segment traits whose Intersect_2 answers at once for two segments that share an endpoint (the
 // very same point object) and are not collinear: they meet only there. CGAL 5.5's own functor
 // intersects their supporting lines, a new lazy point whose comparisons with the shared endpoint
@@ -261,18 +266,80 @@ struct SharedEndpointTraits : CGAL::Arr_segment_traits_2<EK> {
       const EP2 &l1 = c1.left(), &r1 = c1.right(), &l2 = c2.left(), &r2 = c2.right();
       const EP2 *s = nullptr, *o1 = nullptr, *o2 = nullptr;
       int shared = 0;
-      if (CGAL::identical(l1, l2)) s = &l1, o1 = &r1, o2 = &r2, ++shared;
-      if (CGAL::identical(r1, r2)) s = &r1, o1 = &l1, o2 = &l2, ++shared;
-      if (CGAL::identical(l1, r2)) s = &l1, o1 = &r1, o2 = &l2, ++shared;
-      if (CGAL::identical(r1, l2)) s = &r1, o1 = &l1, o2 = &r2, ++shared;
+      if (same(l1, l2)) s = &l1, o1 = &r1, o2 = &r2, ++shared;
+      if (same(r1, r2)) s = &r1, o1 = &l1, o2 = &l2, ++shared;
+      if (same(l1, r2)) s = &l1, o1 = &r1, o2 = &l2, ++shared;
+      if (same(r1, l2)) s = &r1, o1 = &l1, o2 = &r2, ++shared;
       if (shared == 1 && CGAL::orientation(*s, *o1, *o2) != CGAL::COLLINEAR) {
         *oi++ = Intersection_result(Intersection_point(*s, 1));
         return oi;
       }
-      return static_cast<const Base&>(t_).intersect_2_object()(c1, c2, oi);
+      if (shared > 0) return static_cast<const Base&>(t_).intersect_2_object()(c1, c2, oi);
+      // A T-junction (an endpoint of one segment on the other): report that endpoint object
+      // itself, not a new intersection point equal to it, which every later comparison would
+      // have to evaluate exactly.
+      std::vector<Intersection_result> res;
+      static_cast<const Base&>(t_).intersect_2_object()(c1, c2, std::back_inserter(res));
+      if (res.size() == 1) {
+        if (auto* ip = boost::get<Intersection_point>(&res[0])) {
+          const EP2* ends[4] = {&l2, &r2, &l1, &r1};
+          const X_monotone_curve_2* on[4] = {&c1, &c1, &c2, &c2};
+          for (int k = 0; k < 4; ++k)
+            if (CGAL::orientation(on[k]->left(), on[k]->right(), *ends[k]) == CGAL::COLLINEAR) {
+              ip->first = *ends[k];
+              break;
+            }
+        }
+      }
+      for (auto& r : res) *oi++ = std::move(r);
+      return oi;
     }
   };
   Intersect_2 intersect_2_object() const { return Intersect_2(*this); }
+
+  // Identical point objects (a shared vertex) compare equal at once; CGAL's filtered predicates
+  // would find their intervals overlapping and evaluate them exactly first. Everything else goes
+  // to the base functors.
+  class Compare_x_2 {
+    Base::Compare_x_2 b_;
+
+   public:
+    explicit Compare_x_2(const Base& t) : b_(t.compare_x_2_object()) {}
+    CGAL::Comparison_result operator()(const EP2& p, const EP2& q) const {
+      return same(p, q) ? CGAL::EQUAL : b_(p, q);
+    }
+  };
+  Compare_x_2 compare_x_2_object() const { return Compare_x_2(*this); }
+  class Compare_xy_2 {
+    Base::Compare_xy_2 b_;
+
+   public:
+    explicit Compare_xy_2(const Base& t) : b_(t.compare_xy_2_object()) {}
+    CGAL::Comparison_result operator()(const EP2& p, const EP2& q) const {
+      return same(p, q) ? CGAL::EQUAL : b_(p, q);
+    }
+  };
+  Compare_xy_2 compare_xy_2_object() const { return Compare_xy_2(*this); }
+  class Compare_y_at_x_2 {
+    Base::Compare_y_at_x_2 b_;
+
+   public:
+    explicit Compare_y_at_x_2(const Base& t) : b_(t.compare_y_at_x_2_object()) {}
+    CGAL::Comparison_result operator()(const EP2& p, const X_monotone_curve_2& cv) const {
+      if (same(p, cv.left()) || same(p, cv.right())) return CGAL::EQUAL;
+      return b_(p, cv);
+    }
+  };
+  Compare_y_at_x_2 compare_y_at_x_2_object() const { return Compare_y_at_x_2(*this); }
+  class Equal_2 {
+    Base::Equal_2 b_;
+
+   public:
+    explicit Equal_2(const Base& t) : b_(t.equal_2_object()) {}
+    bool operator()(const EP2& p, const EP2& q) const { return same(p, q) || b_(p, q); }
+    bool operator()(const X_monotone_curve_2& a, const X_monotone_curve_2& b) const { return b_(a, b); }
+  };
+  Equal_2 equal_2_object() const { return Equal_2(*this); }
 };
 
 // Winding increments carried by an arrangement curve: crossing the curve, directed from its
@@ -300,8 +367,20 @@ using ArrCurve = ArrTraits::X_monotone_curve_2;
 struct ShadowSet {
   bool hides_all = false;  // the viewpoint sees none of the receiver (in its plane, or one shadow covers it)
   bool any = false;        // some occluder casts a shadow of positive area on the receiver's cover
-  std::vector<EP2> points;                          // projected vertices, each built once
+  std::vector<EP2> points;                          // projected vertices, one object per exact point
+  std::vector<QP2> values;                          // their exact coordinates
+  std::map<QP2, int> by_value;                      // exact point -> its index
   std::map<std::pair<int, int>, int> net;           // (a < b) -> number of edges a->b minus edges b->a
+  // The index of the exact point p: equal points are one object, so that shared vertices are
+  // recognized by identity (no exact comparison) and shared edges cancel.
+  int point(const QP2& p) {
+    auto it = by_value.find(p);
+    if (it != by_value.end()) return it->second;
+    points.push_back(EP2(EFT(p[0]), EFT(p[1])));
+    values.push_back(p);
+    by_value.emplace(p, int(points.size()) - 1);
+    return int(points.size()) - 1;
+  }
   bool no_edges() const {
     for (const auto& e : net)
       if (e.second != 0) return false;
@@ -315,12 +394,15 @@ struct ShadowSet {
       else --net[{b, a}];
     }
   }
-  // The surviving edges as arrangement curves, with their shadow winding increments.
-  void curves(std::vector<ArrCurve>& out) const {
+  // The surviving edges as arrangement curves, with their shadow winding increments; `canon`
+  // maps each exact point to one object across the sets of an arrangement.
+  void curves(std::vector<ArrCurve>& out, std::map<QP2, EP2>& canon) const {
+    auto obj = [&](int i) -> const EP2& {
+      return canon.emplace(values[std::size_t(i)], points[std::size_t(i)]).first->second;
+    };
     for (const auto& e : net) {
       if (e.second == 0) continue;
-      const EP2 &a = points[std::size_t(e.first.first)], &b = points[std::size_t(e.first.second)];
-      if (a == b) continue;  // distinct constructions of one point: no edge
+      const EP2 &a = obj(e.first.first), &b = obj(e.first.second);
       // e.second edges a->b, interior on their left; seen from the smaller end to the larger.
       const int d = CGAL::compare_xy(a, b) == CGAL::SMALLER ? e.second : -e.second;
       out.emplace_back(SharedEndpointTraits::X_monotone_curve_2(a, b), Winding{d, 0});
@@ -457,21 +539,11 @@ struct ExactReference::Impl {
     std::sort(cands.begin(), cands.end());
     if (cands.empty()) return out;
 
-    // Lazy exact numbers of this receiver and viewpoint: the plane N . (q - A) as in r.frame.
+    // Projected vertices are computed exactly at once, as CGAL leaves (their intervals are then
+    // the tightest, and no construction DAG is kept): every quantity here is a sum of products of
+    // doubles (a dyadic rational) until the one division of each point, p = (q s(v) - v s(q)) /
+    // (s(v) - s(q)), so the rational arithmetic stays short.
     const int fi = r.frame.i, fj = r.frame.j;
-    const Triangle& rtd = scene.triangles[r.t];
-    const std::array<EFT, 3> A{EFT(rtd[0][0]), EFT(rtd[0][1]), EFT(rtd[0][2])};
-    std::array<EFT, 3> e1, e2;
-    for (int m = 0; m < 3; ++m) {
-      e1[m] = EFT(rtd[1][m]) - A[m];
-      e2[m] = EFT(rtd[2][m]) - A[m];
-    }
-    const std::array<EFT, 3> N{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
-    auto side = [&](const Vec3& q) {
-      return N[0] * (EFT(q[0]) - A[0]) + N[1] * (EFT(q[1]) - A[1]) + N[2] * (EFT(q[2]) - A[2]);
-    };
-    const EFT sve = side(vd);
-    const EFT vi(vd[fi]), vj(vd[fj]);
     std::vector<EP2> cover;
     for (const auto& p : r.cover) cover.push_back(ep2(p));
     std::vector<EP2> ring;
@@ -479,16 +551,18 @@ struct ExactReference::Impl {
 
     std::map<Vec3, int> vertex_id;                   // scene vertex -> its projection
     std::map<std::pair<Vec3, Vec3>, int> cut_id;     // scene edge (its ends, sorted) -> its cut by the plane
-    std::map<Vec3, EFT> side_of;
-    auto side_cached = [&](const Vec3& q) -> const EFT& {
+    std::map<Vec3, Q> side_of;  // s(q) = N . (q - A), exactly
+    auto side_cached = [&](const Vec3& q) -> const Q& {
       auto it = side_of.find(q);
-      if (it == side_of.end()) it = side_of.emplace(q, side(q)).first;
+      if (it == side_of.end()) it = side_of.emplace(q, r.frame.side(q3(q))).first;
       return it->second;
     };
-    auto add_point = [&](EP2 p) {
-      out.points.push_back(std::move(p));
-      return int(out.points.size()) - 1;
+    // The point of the segment (a, b) in the plane s = 0, given s(a) != s(b): (b s(a) - a s(b)) / (s(a) - s(b)).
+    auto on_plane = [&](const Q3& a, const Q& sa, const Q3& b, const Q& sb) {
+      const Q den = sa - sb;
+      return QP2{Q((b[fi] * sa - a[fi] * sb) / den), Q((b[fj] * sa - a[fj] * sb) / den)};
     };
+    auto add_point = [&](const QP2& p) { return out.point(p); };
 
     for (std::size_t o : cands) {
       if (o == r.t) continue;
@@ -522,20 +596,20 @@ struct ExactReference::Impl {
       // the pyramid: the arrangement restricts shadows to the receiver.
       bool below = true;
       for (int k = 0; k < 3 && below; ++k)
-        if (os[k] == vside) below = CGAL::sign(sve - side_cached(od[k])) == CGAL::Sign(sside);
+        if (os[k] == vside) below = sgn(Q(sv - side_cached(od[k]))) == sside;
       std::vector<int> poly;  // point ids, in the occluder's vertex order
       if (below) {
         int vid[3];
         for (int k = 0; k < 3; ++k) {
           auto it = vertex_id.find(od[k]);
           if (it == vertex_id.end()) {
-            EP2 p;
+            QP2 p;
             if (os[k] == CGAL::COPLANAR) {
-              p = EP2(EFT(od[k][fi]), EFT(od[k][fj]));  // on the plane: its own projection
+              p = {Q(od[k][fi]), Q(od[k][fj])};  // on the plane: its own projection
             } else if (os[k] == vside) {
-              // Central projection from v: p = v + (q - v) s(v) / (s(v) - s(q)); s(q) < s(v).
-              const EFT ratio = sve / (sve - side_cached(od[k]));
-              p = EP2(vi + (EFT(od[k][fi]) - vi) * ratio, vj + (EFT(od[k][fj]) - vj) * ratio);
+              // Central projection from v: p = v + (q - v) s(v) / (s(v) - s(q)), s(q) < s(v): the
+              // point of the line (v, q) in the plane.
+              p = on_plane(v, sv, q3(od[k]), side_cached(od[k]));
             }  // behind: never projected (cut away below)
             it = vertex_id.emplace(od[k], os[k] == -vside ? -1 : add_point(p)).first;
           }
@@ -552,11 +626,7 @@ struct ExactReference::Impl {
             const std::pair<Vec3, Vec3> pr = P < R ? std::make_pair(P, R) : std::make_pair(R, P);
             auto it = cut_id.find(pr);
             if (it == cut_id.end()) {
-              const EFT& sp = side_cached(pr.first);
-              const EFT& sr = side_cached(pr.second);
-              const EFT t = sp / (sp - sr);
-              const EP2 c(EFT(pr.first[fi]) + (EFT(pr.second[fi]) - EFT(pr.first[fi])) * t,
-                          EFT(pr.first[fj]) + (EFT(pr.second[fj]) - EFT(pr.first[fj])) * t);
+              const QP2 c = on_plane(q3(pr.first), side_cached(pr.first), q3(pr.second), side_cached(pr.second));
               it = cut_id.emplace(pr, add_point(c)).first;
             }
             poly.push_back(it->second);
@@ -576,7 +646,7 @@ struct ExactReference::Impl {
         // not on the occluder (its plane does not contain v): the division is safe.
         for (const auto& q : p3) {
           const Q ratio = sv / (sv - r.frame.side(q));
-          poly.push_back(add_point(ep2({v[fi] + (q[fi] - v[fi]) * ratio, v[fj] + (q[fj] - v[fj]) * ratio})));
+          poly.push_back(add_point({v[fi] + (q[fi] - v[fi]) * ratio, v[fj] + (q[fj] - v[fj]) * ratio}));
         }
       }
       // Drop repeated ids, then the orientation (exact sign of the area).
@@ -633,14 +703,15 @@ struct ExactReference::Impl {
       return;
     }
     std::vector<ArrCurve> curves;
+    std::map<QP2, EP2> canon;  // one object per exact point across the receiver and the sets
     std::vector<EP2> ring;
-    for (const auto& p : r.ring) ring.push_back(ep2(p));
+    for (const auto& p : r.ring) ring.push_back(canon.emplace(p, ep2(p)).first->second);
     for (std::size_t k = 0; k < ring.size(); ++k) {
       const EP2 &a = ring[k], &b = ring[(k + 1) % ring.size()];
       const int d = CGAL::compare_xy(a, b) == CGAL::SMALLER ? 1 : -1;  // ccw: inside on the left
       curves.emplace_back(SharedEndpointTraits::X_monotone_curve_2(a, b), Winding{0, d});
     }
-    for (const ShadowSet* s : sets) s->curves(curves);
+    for (const ShadowSet* s : sets) s->curves(curves, canon);
     Arrangement arr;
     CGAL::insert(arr, curves.begin(), curves.end());
     // Winding numbers by a breadth-first walk from the unbounded face (winding 0, 0).

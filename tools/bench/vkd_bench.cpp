@@ -5,17 +5,25 @@
 // 3. closed-form triangle integrals per second on one core.
 // 4. exact against mc (512 samples): time per query on cases/default and on Sponza.
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <memory>
 #include <random>
 #include <string>
 
 #include "fast/counter_rng.h"
+#include "fast/embree_scene.h"
 #include "fast/estimator.h"
 #include "fast/surface_sampler.h"
 #include "vkd/case.h"
+
+#include <nlohmann/json.hpp>
 #include "vkd/closed_form.h"
 #include "vkd/exact_domains.h"
 
@@ -204,12 +212,134 @@ void bench_grazing() {
   }
 }
 
+// 6. The exact-speed issue's three Sponza query sets: exact (the query and the correct rounding
+// of every factor, as `vkd factor` does) against mc at 512 samples, per query on one core, in the
+// same run; the median and total ratios; then the exact set on 2 cores (queries in parallel).
+double exact_time(const ExactReference& ref, const Case& c, const Query& q) {
+  auto t0 = Clock::now();
+  const ExactQueryResult r = ref.query(c.kernel, q.x, c.observer, q.ancestors, {});
+  double sink = r.full.factor.to_double() + r.full.area.to_double();
+  if (r.observer) sink += r.observer->factor.to_double() + r.observer->area.to_double();
+  for (const auto& d : r.ancestors) sink += d.factor.to_double() + d.area.to_double();
+  const double t = since(t0);
+  if (!(sink >= 0)) std::printf("    (negative factor?)\n");
+  return t;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void bench_query_set(const Case& c, const std::string& label, const fast::EmbreeScene& rays, const ExactReference& ref) {
+  auto mc = fast::make_estimator("mc");
+  std::vector<double> te, tm, ratio;
+  tbb::task_arena one(1);
+  for (std::size_t qi = 0; qi < c.queries.size(); ++qi) {
+    const Query& q = c.queries[qi];
+    double e = 0;
+    one.execute([&] { e = exact_time(ref, c, q); });
+    const int reps = 10;
+    auto t0 = Clock::now();
+    for (int s = 0; s < reps; ++s)
+      mc->estimate({c.scene.triangles, rays}, c.kernel, q.x, c.observer, q.ancestors, qi, {512, std::uint64_t(s)});
+    const double m = since(t0) / reps;
+    te.push_back(e);
+    tm.push_back(m);
+    ratio.push_back(e / m);
+    std::printf("    %s query %zu: exact %.3g s, mc(512) %.3g s, exact/mc %.1f\n", label.c_str(), qi, e, m, e / m);
+  }
+  double se = 0, sm = 0;
+  for (std::size_t i = 0; i < te.size(); ++i) se += te[i], sm += tm[i];
+  // The same exact queries on 2 cores: queries in parallel (and receivers within each).
+  double t2 = 0;
+  {
+    tbb::task_arena two(2);
+    auto t0 = Clock::now();
+    two.execute([&] {
+      tbb::parallel_for(std::size_t(0), c.queries.size(), [&](std::size_t qi) { exact_time(ref, c, c.queries[qi]); },
+                        tbb::simple_partitioner());
+    });
+    t2 = since(t0);
+  }
+  std::printf("[6] %s (%zu queries, h = %g): exact per query %.3g..%.3g s (median %.3g), mc(512) median %.3g s; "
+              "exact/mc median %.1f, total %.1f; exact on 2 cores %.3g s against %.3g s on one (speed-up %.2f)\n",
+              label.c_str(), c.queries.size(), c.kernel.h[0], *std::min_element(te.begin(), te.end()),
+              *std::max_element(te.begin(), te.end()), median(te), median(tm), median(ratio), se / sm, t2, se, se / t2);
+}
+
+// The set as a case file (so that `vkd factor` can run it), next to the benchmark's binary.
+void write_case(const std::string& path, const Case& c, const std::string& scene_file) {
+  nlohmann::json j;
+  j["scene"] = {{"file", scene_file}};
+  j["kernel"] = {{"h", c.kernel.h}};
+  j["observer"] = *c.observer;
+  j["queries"] = nlohmann::json::array();
+  for (const Query& q : c.queries) j["queries"].push_back({{"x", q.x}, {"ancestors", q.ancestors}});
+  std::ofstream(path) << j.dump(1) << "\n";
+}
+
+void bench_sponza_sets(const std::string& src, const std::string& shared) {
+  Case floor = load_case(shared + "/perf/sponza_floor.json");
+  const Scene& scene = floor.scene;
+  fast::EmbreeScene rays(scene.triangles);
+  ExactReference ref(scene);
+  bench_query_set(floor, "sponza floor", rays, ref);
+  // "Pixels": first hits of seeded camera rays from the observer in the atrium (looking at
+  // (0, 10, 0), y up, 60 degrees, 64 x 48), h = 2, the floor set's two ancestors.
+  Case pix;
+  pix.scene = scene;
+  pix.kernel.h = {2, 2, 2};
+  pix.observer = floor.observer;
+  {
+    const Vec3 o = *floor.observer, look{0, 10, 0}, up{0, 1, 0};
+    auto unit = [](Vec3 v) { return (1.0 / std::sqrt(dot(v, v))) * v; };
+    const Vec3 f = unit(look - o), r = unit(cross(f, up)), u = cross(r, f);
+    const double t = std::tan(M_PI / 6), aspect = 64.0 / 48.0;
+    std::mt19937_64 g(11);
+    while (pix.queries.size() < 6) {
+      const int px = int(g() % 64), py = int(g() % 48);
+      const double sx = (2.0 * (px + 0.5) / 64 - 1.0) * t * aspect, sy = (1.0 - 2.0 * (py + 0.5) / 48) * t;
+      const auto hit = rays.intersect(o, unit(f + sx * r + sy * u));
+      if (hit.tri == fast::EmbreeScene::kNone) continue;
+      Query q;
+      q.x = hit.p;
+      q.ancestors = floor.queries[0].ancestors;
+      pix.queries.push_back(q);
+    }
+  }
+  write_case("bench_sponza_pixels.json", pix, shared + "/scenes/sponza.obj");
+  bench_query_set(pix, "sponza pixels", rays, ref);
+  // tools/bench's random triangle centroids (as in [4]): observer (0, 60, 0), h = 2, one ancestor.
+  Case cen;
+  cen.scene = scene;
+  cen.kernel.h = {2, 2, 2};
+  cen.observer = Vec3{0, 60, 0};
+  std::mt19937_64 g(3);
+  for (int i = 0; i < 3; ++i) {
+    const Triangle& tr = scene.triangles[g() % scene.triangles.size()];
+    Query q;
+    q.x = (1.0 / 3) * (tr[0] + tr[1] + tr[2]);
+    q.ancestors = {Vec3{30, 80, 10}};
+    cen.queries.push_back(q);
+  }
+  write_case("bench_sponza_centroids.json", cen, shared + "/scenes/sponza.obj");
+  bench_query_set(cen, "sponza centroids", rays, ref);
+  (void)src;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::string src = argc > 1 ? argv[1] : ".", shared = argc > 2 ? argv[2] : src + "/../shared";
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  // [6] runs outside the one-thread cap below (it measures one core and two cores itself).
+  if (argc > 3 && std::string(argv[3]) == "sponza-sets") {  // tools/bench/run sponza-sets: [6] alone
+    bench_sponza_sets(src, shared);
+    return 0;
+  }
+  auto one = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, 1);
   Case def = load_case(src + "/cases/default/case.json");
   bench_rays(def);
   bench_cv(def);
@@ -233,6 +363,8 @@ int main(int argc, char** argv) {
     }
     bench_rays(sp);
     bench_exact_vs_mc(sp, "sponza.obj");
+    one.reset();
+    bench_sponza_sets(src, shared);
   } catch (const std::exception& e) {
     std::printf("[4] sponza: skipped (%s)\n", e.what());
   }
