@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <optional>
 #include <cmath>
 
 #include "vkd/exact_piece.h"
@@ -367,20 +368,27 @@ using ArrCurve = ArrTraits::X_monotone_curve_2;
 struct ShadowSet {
   bool hides_all = false;  // the viewpoint sees none of the receiver (in its plane, or one shadow covers it)
   bool any = false;        // some occluder casts a shadow of positive area on the receiver's cover
-  std::vector<EP2> points;                          // projected vertices, one object per exact point
-  std::vector<QP2> values;                          // their exact coordinates
-  std::map<QP2, int> by_value;                      // exact point -> its index
-  std::map<std::pair<int, int>, int> net;           // (a < b) -> number of edges a->b minus edges b->a
-  // The index of the exact point p: equal points are one object, so that shared vertices are
-  // recognized by identity (no exact comparison) and shared edges cancel.
-  int point(const QP2& p) {
-    auto it = by_value.find(p);
-    if (it != by_value.end()) return it->second;
-    points.push_back(EP2(EFT(p[0]), EFT(p[1])));
-    values.push_back(p);
-    by_value.emplace(p, int(points.size()) - 1);
+  // Projected vertices. A point that does not depend on the viewpoint (an occluder vertex in the
+  // receiver plane, or the cut of an occluder edge by that plane) carries its key (the vertex
+  // twice, or the edge's ends sorted), so that the arrangement of several sets uses one object
+  // for it; projections of other vertices are the viewpoint's own.
+  using Key = std::pair<Vec3, Vec3>;
+  std::vector<EP2> points;
+  std::vector<std::optional<Key>> keys;
+  std::map<QP2, int> by_value;  // points computed eagerly (clipped by the pyramid), by exact value
+  int point(EP2 p, std::optional<Key> key = std::nullopt) {
+    points.push_back(std::move(p));
+    keys.push_back(std::move(key));
     return int(points.size()) - 1;
   }
+  int exact_point(const QP2& p) {
+    auto it = by_value.find(p);
+    if (it != by_value.end()) return it->second;
+    const int id = point(EP2(EFT(p[0]), EFT(p[1])));
+    by_value.emplace(p, id);
+    return id;
+  }
+  std::map<std::pair<int, int>, int> net;           // (a < b) -> number of edges a->b minus edges b->a
   bool no_edges() const {
     for (const auto& e : net)
       if (e.second != 0) return false;
@@ -396,9 +404,10 @@ struct ShadowSet {
   }
   // The surviving edges as arrangement curves, with their shadow winding increments; `canon`
   // maps each exact point to one object across the sets of an arrangement.
-  void curves(std::vector<ArrCurve>& out, std::map<QP2, EP2>& canon) const {
+  void curves(std::vector<ArrCurve>& out, std::map<Key, EP2>& canon) const {
     auto obj = [&](int i) -> const EP2& {
-      return canon.emplace(values[std::size_t(i)], points[std::size_t(i)]).first->second;
+      const auto& k = keys[std::size_t(i)];
+      return k ? canon.emplace(*k, points[std::size_t(i)]).first->second : points[std::size_t(i)];
     };
     for (const auto& e : net) {
       if (e.second == 0) continue;
@@ -539,30 +548,35 @@ struct ExactReference::Impl {
     std::sort(cands.begin(), cands.end());
     if (cands.empty()) return out;
 
-    // Projected vertices are computed exactly at once, as CGAL leaves (their intervals are then
-    // the tightest, and no construction DAG is kept): every quantity here is a sum of products of
-    // doubles (a dyadic rational) until the one division of each point, p = (q s(v) - v s(q)) /
-    // (s(v) - s(q)), so the rational arithmetic stays short.
+    // Projected vertices are lazy exact numbers (CGAL Epeck): an interval now, the exact rational
+    // only if a predicate's filter fails or the point ends on a piece that is integrated.
     const int fi = r.frame.i, fj = r.frame.j;
     std::vector<EP2> cover;
     for (const auto& p : r.cover) cover.push_back(ep2(p));
+    std::vector<std::array<IV, 2>> cover_iv;
+    for (const auto& p : r.cover) cover_iv.push_back({iv(p[0]), iv(p[1])});
+    const IV3 Ni = iv3(r.frame.N), Ai = iv3(r.frame.A);
+    const IV svi = Ni[0] * (IV(vd[0]) - Ai[0]) + Ni[1] * (IV(vd[1]) - Ai[1]) + Ni[2] * (IV(vd[2]) - Ai[2]);
     std::vector<EP2> ring;
     for (const auto& p : r.ring) ring.push_back(ep2(p));
 
     std::map<Vec3, int> vertex_id;                   // scene vertex -> its projection
     std::map<std::pair<Vec3, Vec3>, int> cut_id;     // scene edge (its ends, sorted) -> its cut by the plane
-    std::map<Vec3, Q> side_of;  // s(q) = N . (q - A), exactly
-    auto side_cached = [&](const Vec3& q) -> const Q& {
+    const std::array<EFT, 3> Ne{EFT(r.frame.N[0]), EFT(r.frame.N[1]), EFT(r.frame.N[2])};
+    const std::array<EFT, 3> Ae{EFT(r.frame.A[0]), EFT(r.frame.A[1]), EFT(r.frame.A[2])};
+    std::map<Vec3, EFT> side_of;  // s(q) = N . (q - A), lazily exact
+    auto side_cached = [&](const Vec3& q) -> const EFT& {
       auto it = side_of.find(q);
-      if (it == side_of.end()) it = side_of.emplace(q, r.frame.side(q3(q))).first;
+      if (it == side_of.end())
+        it = side_of.emplace(q, Ne[0] * (EFT(q[0]) - Ae[0]) + Ne[1] * (EFT(q[1]) - Ae[1]) + Ne[2] * (EFT(q[2]) - Ae[2])).first;
       return it->second;
     };
+    const EFT sve = side_cached(vd);
     // The point of the segment (a, b) in the plane s = 0, given s(a) != s(b): (b s(a) - a s(b)) / (s(a) - s(b)).
-    auto on_plane = [&](const Q3& a, const Q& sa, const Q3& b, const Q& sb) {
-      const Q den = sa - sb;
-      return QP2{Q((b[fi] * sa - a[fi] * sb) / den), Q((b[fj] * sa - a[fj] * sb) / den)};
+    auto on_plane = [&](const Vec3& a, const EFT& sa, const Vec3& b, const EFT& sb) {
+      const EFT den = sa - sb;
+      return EP2((EFT(b[fi]) * sa - EFT(a[fi]) * sb) / den, (EFT(b[fj]) * sa - EFT(a[fj]) * sb) / den);
     };
-    auto add_point = [&](const QP2& p) { return out.point(p); };
 
     for (std::size_t o : cands) {
       if (o == r.t) continue;
@@ -594,24 +608,75 @@ struct ExactReference::Impl {
       // Does the occluder stay strictly below v's level (0 <= s(q) < s(v) on v's side)? Then
       // its part in front of the receiver plane projects from v as a whole, with no clipping by
       // the pyramid: the arrangement restricts shadows to the receiver.
-      bool below = true;
-      for (int k = 0; k < 3 && below; ++k)
-        if (os[k] == vside) below = sgn(Q(sv - side_cached(od[k]))) == sside;
+      // First in interval arithmetic (a filter: it only ever skips an occluder whose shadow
+      // certainly misses the cover; anything undecided goes on to the exact code).
+      bool certain_below = true;
+      {
+        IV si[3];
+        for (int k = 0; k < 3; ++k) {
+          si[k] = Ni[0] * (IV(od[k][0]) - Ai[0]) + Ni[1] * (IV(od[k][1]) - Ai[1]) + Ni[2] * (IV(od[k][2]) - Ai[2]);
+          if (os[k] == vside) {
+            const IV d = (svi - si[k]) * IV(double(sside));
+            certain_below = certain_below && d.inf() > 0;
+          }
+        }
+        if (certain_below) {
+          // The base-clipped occluder's vertices, projected, as intervals.
+          std::vector<std::array<IV, 2>> P;
+          auto proj = [&](const Vec3& a, const IV& sa, const Vec3& b, const IV& sb) {  // (b sa - a sb) / (sa - sb)
+            const IV den = sa - sb;
+            return std::array<IV, 2>{(IV(b[fi]) * sa - IV(a[fi]) * sb) / den, (IV(b[fj]) * sa - IV(a[fj]) * sb) / den};
+          };
+          for (int k = 0; k < 3; ++k) {
+            const int l = (k + 1) % 3;
+            if (os[k] == CGAL::COPLANAR) P.push_back({IV(od[k][fi]), IV(od[k][fj])});
+            else if (os[k] == vside) P.push_back(proj(vd, svi, od[k], si[k]));
+            if ((os[k] == vside && os[l] == -vside) || (os[k] == -vside && os[l] == vside))
+              P.push_back(proj(od[k], si[k], od[l], si[l]));
+          }
+          auto orient_iv = [](const std::array<IV, 2>& a, const std::array<IV, 2>& b, const std::array<IV, 2>& c) {
+            return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+          };
+          IV a2(0);
+          for (std::size_t k = 0; k < P.size(); ++k) {
+            const auto &a = P[k], &b = P[(k + 1) % P.size()];
+            a2 += a[0] * b[1] - a[1] * b[0];
+          }
+          if (P.size() >= 3 && (a2.inf() > 0 || a2.sup() < 0)) {
+            if (a2.sup() < 0) std::reverse(P.begin(), P.end());
+            auto separates = [&](const std::vector<std::array<IV, 2>>& A, const std::vector<std::array<IV, 2>>& B) {
+              for (std::size_t e = 0; e < A.size(); ++e) {
+                bool all_out = true;
+                for (const auto& p : B)
+                  if (!(orient_iv(A[e], A[(e + 1) % A.size()], p).sup() <= 0)) {
+                    all_out = false;
+                    break;
+                  }
+                if (all_out) return true;
+              }
+              return false;
+            };
+            if (separates(P, cover_iv) || separates(cover_iv, P)) continue;  // certainly misses the cover
+          }
+        }
+      }
+      bool below = certain_below;
+      for (int k = 0; k < 3 && !certain_below && below; ++k)
+        if (os[k] == vside) below = CGAL::sign(sve - side_cached(od[k])) == CGAL::Sign(sside);
       std::vector<int> poly;  // point ids, in the occluder's vertex order
       if (below) {
         int vid[3];
         for (int k = 0; k < 3; ++k) {
           auto it = vertex_id.find(od[k]);
           if (it == vertex_id.end()) {
-            QP2 p;
-            if (os[k] == CGAL::COPLANAR) {
-              p = {Q(od[k][fi]), Q(od[k][fj])};  // on the plane: its own projection
-            } else if (os[k] == vside) {
+            int id = -1;  // behind: never projected (cut away below)
+            if (os[k] == CGAL::COPLANAR)  // on the plane: its own projection, for every viewpoint
+              id = out.point(EP2(EFT(od[k][fi]), EFT(od[k][fj])), ShadowSet::Key{od[k], od[k]});
+            else if (os[k] == vside)
               // Central projection from v: p = v + (q - v) s(v) / (s(v) - s(q)), s(q) < s(v): the
               // point of the line (v, q) in the plane.
-              p = on_plane(v, sv, q3(od[k]), side_cached(od[k]));
-            }  // behind: never projected (cut away below)
-            it = vertex_id.emplace(od[k], os[k] == -vside ? -1 : add_point(p)).first;
+              id = out.point(on_plane(vd, sve, od[k], side_cached(od[k])));
+            it = vertex_id.emplace(od[k], id).first;
           }
           vid[k] = it->second;
         }
@@ -626,8 +691,8 @@ struct ExactReference::Impl {
             const std::pair<Vec3, Vec3> pr = P < R ? std::make_pair(P, R) : std::make_pair(R, P);
             auto it = cut_id.find(pr);
             if (it == cut_id.end()) {
-              const QP2 c = on_plane(q3(pr.first), side_cached(pr.first), q3(pr.second), side_cached(pr.second));
-              it = cut_id.emplace(pr, add_point(c)).first;
+              EP2 c = on_plane(pr.first, side_cached(pr.first), pr.second, side_cached(pr.second));
+              it = cut_id.emplace(pr, out.point(std::move(c), pr)).first;
             }
             poly.push_back(it->second);
           }
@@ -646,7 +711,7 @@ struct ExactReference::Impl {
         // not on the occluder (its plane does not contain v): the division is safe.
         for (const auto& q : p3) {
           const Q ratio = sv / (sv - r.frame.side(q));
-          poly.push_back(add_point({v[fi] + (q[fi] - v[fi]) * ratio, v[fj] + (q[fj] - v[fj]) * ratio}));
+          poly.push_back(out.exact_point({v[fi] + (q[fi] - v[fi]) * ratio, v[fj] + (q[fj] - v[fj]) * ratio}));
         }
       }
       // Drop repeated ids, then the orientation (exact sign of the area).
@@ -703,9 +768,9 @@ struct ExactReference::Impl {
       return;
     }
     std::vector<ArrCurve> curves;
-    std::map<QP2, EP2> canon;  // one object per exact point across the receiver and the sets
+    std::map<ShadowSet::Key, EP2> canon;  // one object per viewpoint-independent point across the sets
     std::vector<EP2> ring;
-    for (const auto& p : r.ring) ring.push_back(canon.emplace(p, ep2(p)).first->second);
+    for (const auto& p : r.ring) ring.push_back(ep2(p));
     for (std::size_t k = 0; k < ring.size(); ++k) {
       const EP2 &a = ring[k], &b = ring[(k + 1) % ring.size()];
       const int d = CGAL::compare_xy(a, b) == CGAL::SMALLER ? 1 : -1;  // ccw: inside on the left
