@@ -230,6 +230,7 @@ struct ExactBox {
 // A receiver: one scene triangle clipped to the box, in its plane frame.
 struct Receiver {
   std::size_t t = 0;
+  bool filters = true;  // ExactOptions::filters: false decides everything exactly (the tests' plain path)
   PlaneFrame<Q> frame;
   QRing ring;             // ccw, in projection coordinates
   std::vector<Q3> ring3;  // the same, lifted to 3-D
@@ -477,13 +478,14 @@ struct ExactReference::Impl {
 
   // Integrates K over rings given in the frame (outer ccw, holes cw), adding to a domain.
   void integrate(const PlaneFrame<Q>& f, const std::vector<QRing>& rings, const Q3& x, const Q3& invh,
-                 std::size_t t, bool keep, Domain& d) const {
+                 std::size_t t, bool keep, Domain& d, bool deferred = true) const {
     if (rings.empty() || rings[0].empty()) return;
     SqrtSum F, A;
     auto geom = std::make_shared<const ExactPieceGeometry>(ExactPieceGeometry{f, rings});
     // The closed form (exact_piece.h): the area exactly, the kernel integral as a certified
     // enclosure that becomes exact only where a rounding needs it.
-    integrate_rings_deferred(geom, x, invh, F, A);
+    if (deferred) integrate_rings_deferred(geom, x, invh, F, A);
+    else integrate_rings(f, rings, x, invh, F, A);
     d.factor.add(F);
     d.area.add(A);
     if (keep) {
@@ -539,8 +541,11 @@ struct ExactReference::Impl {
         hi[m] = std::max(hi[m], up(p[m]));
       }
     }
-    std::vector<const Halfspace*> all_planes = {&base};
-    for (const auto& h : planes) all_planes.push_back(&h);
+    std::vector<const Halfspace*> all_planes;  // pruning by the certified box bound (a filter)
+    if (r.filters) {
+      all_planes.push_back(&base);
+      for (const auto& h : planes) all_planes.push_back(&h);
+    }
     std::vector<std::size_t> cands;
     PolytopeTraversal<Primitive, TriIt> trav{all_planes, CGAL::Bbox_3(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]),
                                              tris.begin(), cands};
@@ -587,14 +592,16 @@ struct ExactReference::Impl {
       auto certainly_negative = [&](const Halfspace& h) {
         return h.eval(od[0]).sup() < 0 && h.eval(od[1]).sup() < 0 && h.eval(od[2]).sup() < 0;
       };
-      if (certainly_negative(base)) continue;
-      bool outside = false;
-      for (const auto& h : planes)
-        if (certainly_negative(h)) {
-          outside = true;
-          break;
-        }
-      if (outside) continue;
+      if (r.filters) {
+        if (certainly_negative(base)) continue;
+        bool outside = false;
+        for (const auto& h : planes)
+          if (certainly_negative(h)) {
+            outside = true;
+            break;
+          }
+        if (outside) continue;
+      }
       // Exact orientation predicates on the double inputs (CGAL, filtered): degenerate
       // occluders, occluders whose plane contains v, and occluders coplanar with the receiver
       // never block.
@@ -610,8 +617,8 @@ struct ExactReference::Impl {
       // the pyramid: the arrangement restricts shadows to the receiver.
       // First in interval arithmetic (a filter: it only ever skips an occluder whose shadow
       // certainly misses the cover; anything undecided goes on to the exact code).
-      bool certain_below = true;
-      {
+      bool certain_below = r.filters;
+      if (r.filters) {
         IV si[3];
         for (int k = 0; k < 3; ++k) {
           si[k] = Ni[0] * (IV(od[k][0]) - Ai[0]) + Ni[1] * (IV(od[k][1]) - Ai[1]) + Ni[2] * (IV(od[k][2]) - Ai[2]);
@@ -758,13 +765,13 @@ struct ExactReference::Impl {
     bool none = true;
     for (const ShadowSet* s : sets) {
       if (s->hides_all) {
-        if (hid) integrate(r.frame, {r.ring}, x, invh, r.t, keep, *hid);
+        if (hid) integrate(r.frame, {r.ring}, x, invh, r.t, keep, *hid, r.filters);
         return;
       }
       none = none && s->no_edges();
     }
     if (none) {
-      if (vis) integrate(r.frame, {r.ring}, x, invh, r.t, keep, *vis);
+      if (vis) integrate(r.frame, {r.ring}, x, invh, r.t, keep, *vis, r.filters);
       return;
     }
     std::vector<ArrCurve> curves;
@@ -827,7 +834,7 @@ struct ExactReference::Impl {
         QRing h = ring_of(*c);
         if (!h.empty()) rings.push_back(std::move(h));
       }
-      integrate(r.frame, rings, x, invh, r.t, keep, *d);
+      integrate(r.frame, rings, x, invh, r.t, keep, *d, r.filters);
     }
   }
 
@@ -974,8 +981,9 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
   ExactQueryResult res;
   const ExactBox box(k, xd);
   const Q3 &x = box.x, &lo = box.lo, &hi = box.hi, &invh = box.invh;
-  const std::vector<Receiver> rs = impl_->receivers(lo, hi);
-  for (const auto& r : rs) impl_->integrate(r.frame, {r.ring}, x, invh, r.t, opt.keep_pieces, res.full);
+  std::vector<Receiver> rs = impl_->receivers(lo, hi);
+  for (auto& r : rs) r.filters = opt.filters;
+  for (const auto& r : rs) impl_->integrate(r.frame, {r.ring}, x, invh, r.t, opt.keep_pieces, res.full, opt.filters);
 
   if (!yd) {
     res.skipped.push_back("observer: no observer given");

@@ -45,6 +45,11 @@ struct ExactOptions {
   bool keep_pieces = false;    ///< keep the polygons (for VTK output and sample-based checks)
   bool ancestors = true;       ///< compute V(y, x, a_j); false: observer side only (reported skipped)
   bool hidden = false;         ///< also compute the hidden domain: full minus D(y, x), exactly
+  /// false: no floating-point filter of vkd's own decides anything (no interval prefilters, no
+  /// certified pruning of the candidate traversal, kernel integrals evaluated exactly rather than
+  /// as enclosures); CGAL's predicates keep their own filters. The same results, slower: the
+  /// tests compare the two paths.
+  bool filters = true;
 };
 
 struct PhotonVisibility {
