@@ -6,6 +6,9 @@
 #include "estimate/mc_normalizer.h"
 #include "vkd/error.h"
 
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
 namespace vkd::cli {
 
 namespace {
@@ -18,6 +21,7 @@ struct EstimateOptions {
   std::string out;
   int samples = 512;
   std::uint64_t seed = 0;
+  int threads = 0;  // 0: TBB's default (all cores)
 };
 
 int run_estimate(const EstimateOptions& o) {
@@ -42,13 +46,25 @@ int run_estimate(const EstimateOptions& o) {
   j["photons"] = map.photons().size();
   j["coplanar_ancestors"] = coplanar_ancestors_name(coplanar);
   j["queries"] = ojson::array();
-  for (std::size_t q = 0; q < c.queries.size(); ++q) {
-    PointEstimate pe;
+  std::unique_ptr<tbb::global_control> threads;
+  if (o.threads > 0)
+    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
+  // Queries in parallel (the estimator is const and its random streams depend on the query, not
+  // on the thread); output, and the first error by query order, as a sequential run gives them.
+  const std::size_t nq = c.queries.size();
+  std::vector<PointEstimate> pes(nq);
+  std::vector<std::string> errors(nq);
+  tbb::parallel_for(std::size_t(0), nq, [&](std::size_t q) {
     try {
-      pe = est.estimate(c.queries[q].x, stages);
+      pes[q] = est.estimate(c.queries[q].x, stages);
     } catch (const InputError& e) {
-      throw InputError(c.path + ": queries[" + std::to_string(q) + "]: " + e.what());
+      errors[q] = e.what();
     }
+  }, tbb::simple_partitioner());
+  for (std::size_t q = 0; q < nq; ++q)
+    if (!errors[q].empty()) throw InputError(c.path + ": queries[" + std::to_string(q) + "]: " + errors[q]);
+  for (std::size_t q = 0; q < nq; ++q) {
+    const PointEstimate& pe = pes[q];
     ojson jq;
     jq["triangle"] = pe.triangle;
     jq["F_t"] = number17(pe.F_t);
@@ -87,6 +103,8 @@ Command add_estimate(CLI::App& app) {
   sub->add_option("--coplanar-ancestors", o->coplanar,
                   "see (default): VA is the point-to-point contract alone | blind: an ancestor in the plane "
                   "of x's triangle does not see x (edge-on; unbiased VONOVANA at corners)");
+  sub->add_option("--threads", o->threads, "worker threads (default: all cores); results do not depend on it")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--out", o->out, "write the JSON to this file (atomically) instead of stdout");
   return {sub, [o] { return run_estimate(*o); }};
 }
