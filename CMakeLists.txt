@@ -24,6 +24,15 @@ if(NOT VTK_DIR AND EXISTS /usr/lib/x86_64-linux-gnu/cmake/paraview-5.11/vtk)
 endif()
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 
+# The project's warnings, on every target (vkd_warnings() at the end of this file); -Werror
+# with -DVKD_WERROR=ON (tools/test --full and .ci/run).
+option(VKD_WERROR "turn the project's warnings into errors" OFF)
+function(vkd_warnings)
+  foreach(t ${ARGN})
+    target_compile_options(${t} PRIVATE -Wall -Wextra $<$<BOOL:${VKD_WERROR}>:-Werror>)
+  endforeach()
+endfunction()
+
 # --- core library: no CGAL, no Embree in these sources -------------------------------------
 add_library(vkd_core STATIC
   src/vkd/error.cpp
@@ -41,7 +50,6 @@ add_library(vkd_core STATIC
 target_include_directories(vkd_core PUBLIC src)
 target_link_libraries(vkd_core PUBLIC nlohmann_json::nlohmann_json ${GMPXX_LIB} ${MPFR_LIB} ${GMP_LIB}
                       PRIVATE OpenMeshCore)
-target_compile_options(vkd_core PRIVATE -Wall -Wextra)
 
 # --- exact reference: the only code that names a CGAL kernel -------------------------------
 add_library(vkd_reference STATIC
@@ -60,7 +68,6 @@ target_link_libraries(vkd_estimate PUBLIC vkd_reference vkd_core)
 # Monte Carlo normalization (fast estimators) for vkd estimate / vkd render
 add_library(vkd_mc_normalizer STATIC src/estimate/mc_normalizer.cpp)
 target_link_libraries(vkd_mc_normalizer PUBLIC vkd_estimate vkd_fast)
-target_compile_options(vkd_mc_normalizer PRIVATE -Wall -Wextra)
 
 # --- VTK output: the only code that includes VTK (never together with CGAL) -----------------
 add_library(vkd_vtk STATIC
@@ -68,7 +75,6 @@ add_library(vkd_vtk STATIC
 )
 target_include_directories(vkd_vtk PUBLIC src reference)
 target_link_libraries(vkd_vtk PUBLIC vkd_core PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
-target_compile_options(vkd_vtk PRIVATE -Wall -Wextra)
 
 # --- fast estimators: Embree (src/fast/embree_scene.cpp only), no CGAL ------------------------
 add_library(vkd_fast STATIC
@@ -86,12 +92,10 @@ add_library(vkd_fast STATIC
 )
 target_include_directories(vkd_fast PUBLIC src)
 target_link_libraries(vkd_fast PUBLIC vkd_core TBB::tbb PRIVATE embree)
-target_compile_options(vkd_fast PRIVATE -Wall -Wextra)
 
 # --- error against run time report (exact + fast) ------------------------------------------
 add_library(vkd_report STATIC src/report/error_report.cpp)
 target_link_libraries(vkd_report PUBLIC vkd_reference vkd_fast vkd_core)
-target_compile_options(vkd_report PRIVATE -Wall -Wextra)
 
 # --- rendering: photon tracing, stages per pixel, reference images (no CGAL header here) -----
 find_package(ZLIB REQUIRED)
@@ -105,12 +109,10 @@ add_library(vkd_render STATIC
   src/render/renderer.cpp
 )
 target_link_libraries(vkd_render PUBLIC vkd_mc_normalizer vkd_estimate vkd_fast vkd_core TBB::tbb PRIVATE ZLIB::ZLIB)
-target_compile_options(vkd_render PRIVATE -Wall -Wextra)
 
 # --- stability report on stiff cases (exact + closed-form + fast) ----------------------------
 add_library(vkd_stability STATIC src/stability/stability.cpp)
 target_link_libraries(vkd_stability PUBLIC vkd_reference vkd_fast vkd_core)
-target_compile_options(vkd_stability PRIVATE -Wall -Wextra)
 
 # --- command-line tool ---------------------------------------------------------------------
 add_executable(vkd
@@ -206,3 +208,9 @@ if(VKD_FUZZ)
 endif()
 add_test(NAME stiff_cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/tools/stiff_cli_test.py $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
 set_tests_properties(stiff_cli PROPERTIES TIMEOUT 900)
+
+# OpenMesh 9's property vectors, instantiated in the mesh reader, trip GCC 12's
+# -Wmaybe-uninitialized inside <bits/new_allocator.h> (a false positive in library code).
+set_source_files_properties(src/vkd/scene_io.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+vkd_warnings(vkd_core vkd_reference vkd_estimate vkd_mc_normalizer vkd_vtk vkd_fast vkd_report vkd_render
+             vkd_stability vkd vkd_tests vkd_bench)

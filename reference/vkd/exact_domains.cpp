@@ -198,22 +198,6 @@ Q ring_area2(const QRing& r) {
   return s;
 }
 
-// Whether the convex ccw ring `c` contains every point of `pts` (closed), exactly; intervals
-// decide the clear cases.
-bool contains_all(const QRing& c, const QRing& pts) {
-  for (const auto& p : pts) {
-    for (std::size_t e = 0; e < c.size(); ++e) {
-      const QP2& a = c[e];
-      const QP2& b = c[(e + 1) % c.size()];
-      IV o = (iv(b[0]) - iv(a[0])) * (iv(p[1]) - iv(a[1])) - (iv(b[1]) - iv(a[1])) * (iv(p[0]) - iv(a[0]));
-      if (o.inf() >= 0) continue;
-      if (o.sup() < 0) return false;
-      if (cross2(a, b, p) < 0) return false;
-    }
-  }
-  return true;
-}
-
 // The box B(x) in exact rationals: centre, corners and inverse half-widths.
 struct ExactBox {
   Q3 x, lo, hi, invh;

@@ -101,7 +101,11 @@ PointEstimate DensityEstimator::estimate(const Vec3& x, std::size_t tri, const s
       K *= 1 - u * u;
     }
     if (!inside) continue;
-    used.push_back({i, K * mpq_class(p.power)});
+    // A photon of zero weight (on the boundary of B(x), where K = 0, or of zero power) adds
+    // nothing: it is not used (nor counted in photons_used, nor is its ancestor).
+    mpq_class w = K * mpq_class(p.power);
+    if (w == 0) continue;
+    used.push_back({i, std::move(w)});
   }
   // Visibility, only where a stage needs it.
   std::vector<Vec3> ancestors;

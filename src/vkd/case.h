@@ -45,8 +45,9 @@ struct Case {
 /// Reads a case file. Throws InputError naming the file (and the line for JSON syntax errors, the
 /// key path for bad values): malformed JSON, a missing or bad scene, h <= 0 or not finite, a query
 /// without x, non-finite numbers, ancestors or photons without an observer. Unknown keys are warned.
-Case load_case(const std::string& path);
+/// `need_queries` false (vkd render, which does not use them): a case without "queries" is valid.
+Case load_case(const std::string& path, bool need_queries = true);
 /// The same from the text of a case file; `path` names it in messages and anchors relative mesh paths.
-Case parse_case(const std::string& text, const std::string& path);
+Case parse_case(const std::string& text, const std::string& path, bool need_queries = true);
 
 }  // namespace vkd

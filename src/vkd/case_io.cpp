@@ -89,15 +89,15 @@ void read_expect(const Reader& r, const json& e, const std::string& w, Query& qu
 
 }  // namespace
 
-Case load_case(const std::string& path) {
+Case load_case(const std::string& path, bool need_queries) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw input_error(path, 0, "cannot open case file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_case(ss.str(), path);
+  return parse_case(ss.str(), path, need_queries);
 }
 
-Case parse_case(const std::string& text, const std::string& path) {
+Case parse_case(const std::string& text, const std::string& path, bool need_queries) {
   json j;
   try {
     j = json::parse(text);
@@ -158,6 +158,7 @@ Case parse_case(const std::string& text, const std::string& path) {
   if (j.contains("observer") && !j["observer"].is_null()) c.observer = r.point(j["observer"], "observer");
 
   // queries
+  if (!need_queries && !j.contains("queries")) return c;
   if (!j.contains("queries") || !j["queries"].is_array()) r.fail("queries", "missing (an array of {\"x\": [x,y,z]})");
   const json& jq = j["queries"];
   for (std::size_t q = 0; q < jq.size(); ++q) {
@@ -192,7 +193,7 @@ Case parse_case(const std::string& text, const std::string& path) {
       r.fail(w, "ancestors and photons need an observer (\"observer\": [x, y, z])");
     c.queries.push_back(std::move(qu));
   }
-  if (c.queries.empty()) r.fail("queries", "no queries");
+  if (c.queries.empty() && need_queries) r.fail("queries", "no queries");
   return c;
 }
 

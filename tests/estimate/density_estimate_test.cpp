@@ -201,6 +201,32 @@ TEST_CASE("estimate: with no occluder every visibility stage agrees", "[estimate
   }
 }
 
+TEST_CASE("estimate: photons of zero weight (on the box's boundary, or of zero power) are not used", "[estimate]") {
+  // Floor z = 0, x = 0, h = 1/2: photons at |u| = 1 on a box face have K = 0.
+  Scene s;
+  s.triangles = rect_z(-4, 4, -4, 4, 0);
+  ExactReference ref(s);
+  const Vec3 a{0, 0, 1};
+  std::vector<Photon> ph = {
+      photon(ref, {0.1, 0.1, 0}, a, 1),    // inside
+      photon(ref, {0.5, 0.2, 0}, a, 2),    // on the face x = 1/2: K = 0
+      photon(ref, {-0.5, -0.5, 0}, a, 3),  // on an edge of the box: K = 0
+      photon(ref, {0.2, -0.3, 0}, a, 0),   // zero power
+      photon(ref, {-0.2, 0.3, 0}, a, 4),   // inside
+  };
+  PhotonMap map(ph);
+  ExactNormalizer norm(ref);
+  DensityEstimator est(ref, norm, {{0.5, 0.5, 0.5}}, Vec3{0, 0, 2}, map);
+  PointEstimate pe = est.estimate({0, 0, 0}, parse_stages("none,VO,VONO,VONOVA,VONOVANA"));
+  const mpq_class S = weight(ph[0].p, {0, 0, 0}, {0.5, 0.5, 0.5}, 1) + weight(ph[4].p, {0, 0, 0}, {0.5, 0.5, 0.5}, 4);
+  for (int st = 0; st < 5; ++st) {
+    CAPTURE(st);
+    CHECK(pe.stages[std::size_t(st)]->photons_used == 2);
+    CHECK(rel(pe.stages[std::size_t(st)]->E, S.get_d() / pe.F_t) < 1e-14);
+  }
+  CHECK(pe.stages[4]->distinct_ancestors == 1);
+}
+
 TEST_CASE("estimate: x on no triangle, and stages without an observer, are input errors", "[estimate]") {
   Scene s;
   s.triangles = rect_z(-1, 1, -1, 1, 0);

@@ -40,8 +40,8 @@ TestCase floor_occluder() {
   quad(c.scene.triangles, {-0.125, -0.125, 1.5}, {0.125, -0.125, 1.5}, {0.125, 0.125, 1.5}, {-0.125, 0.125, 1.5});
   c.k.h = {0.5, 0.5, 0.5};
   c.y = {0, 0, 3};
-  c.queries.push_back({{0, 0, 0}, {{0, 0, -1}, {0.7, 0.3, 2}}, {}});
-  c.queries.push_back({{0.3, -0.2, 0.1}, {{-1, 0.5, 1.5}}, {}});
+  c.queries.push_back({{0, 0, 0}, {{0, 0, -1}, {0.7, 0.3, 2}}, {}, {}});
+  c.queries.push_back({{0.3, -0.2, 0.1}, {{-1, 0.5, 1.5}}, {}, {}});
   return c;
 }
 
@@ -54,8 +54,8 @@ TestCase wall_on_floor() {
   quad(c.scene.triangles, {-0.3, 0.5, -0.1}, {-0.1, 0.5, -0.1}, {-0.1, 0.5, 0.1}, {-0.3, 0.5, 0.1});
   c.k.h = {0.25, 0.25, 0.25};
   c.y = {-1.5, 1.2, 0.3};
-  c.queries.push_back({{0, 0, 0}, {{1, 0.8, 0}, {-0.2, 1.5, 0.05}}, {}});
-  c.queries.push_back({{0.05, 0.1, -0.1}, {{-1, 1, 0}}, {}});
+  c.queries.push_back({{0, 0, 0}, {{1, 0.8, 0}, {-0.2, 1.5, 0.05}}, {}, {}});
+  c.queries.push_back({{0.05, 0.1, -0.1}, {{-1, 1, 0}}, {}, {}});
   return c;
 }
 
@@ -74,8 +74,8 @@ TestCase random_soup() {
   }
   c.k.h = {0.6, 0.6, 0.6};
   c.y = {0.3, -0.2, 2.5};
-  c.queries.push_back({{0, 0, 0}, {{-0.5, 0.8, 2}}, {}});
-  c.queries.push_back({{0.2, 0.1, 0.7}, {{0.9, -0.9, 1.8}}, {}});
+  c.queries.push_back({{0, 0, 0}, {{-0.5, 0.8, 2}}, {}, {}});
+  c.queries.push_back({{0.2, 0.1, 0.7}, {{0.9, -0.9, 1.8}}, {}, {}});
   return c;
 }
 
@@ -87,7 +87,7 @@ TestCase grazing() {
   quad(c.scene.triangles, {-0.6, -1, 0}, {-0.6, 1, 0}, {-0.6, 1, 0.003}, {-0.6, -1, 0.003});
   c.k.h = {0.5, 0.5, 0.5};
   c.y = {-2.5, 0.1, 0.01};
-  c.queries.push_back({{0, 0, 0}, {{2, 0, 0.02}}, {}});
+  c.queries.push_back({{0, 0, 0}, {{2, 0, 0.02}}, {}, {}});
   return c;
 }
 
@@ -181,8 +181,8 @@ TEST_CASE("mc-cv is exact with zero stderr when nothing is occluded", "[fast]") 
   quad(c.scene.triangles, {2, -4, 0}, {2, 4, 0}, {2, 4, 3}, {2, -4, 3});  // a wall behind the box: occludes nothing
   c.k.h = {0.5, 0.4, 0.3};
   c.y = {-1, 0.3, 2};
-  c.queries.push_back({{0, 0, 0.05}, {{-0.5, 0.5, 1}, {-2, -1, 0.5}}, {}});
-  c.queries.push_back({{-0.2, 0.1, 0}, {}, {}});
+  c.queries.push_back({{0, 0, 0.05}, {{-0.5, 0.5, 1}, {-2, -1, 0.5}}, {}, {}});
+  c.queries.push_back({{-0.2, 0.1, 0}, {}, {}, {}});
   const auto exact = exact_factors(c);
   fast::EmbreeScene rays(c.scene.triangles);
   auto est = fast::make_estimator("mc-cv");

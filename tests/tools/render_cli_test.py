@@ -136,6 +136,23 @@ def main():
             if os.path.exists(out):
                 sys.exit(f"FAIL: {bad} wrote {out}")
             print("exit 2:", bad, "->", p.stderr.strip().splitlines()[-1])
+        # a render case needs no queries (render does not use them): the same images without them
+        import json
+        with open(half) as f:
+            j = json.load(f)
+        j.pop("queries", None)
+        j["scene"]["file"] = os.path.join(os.path.dirname(half), j["scene"]["file"]) if "file" in j["scene"] else None
+        if j["scene"]["file"] is None:
+            del j["scene"]["file"]
+        noq = os.path.join(work, "noqueries.json")
+        with open(noq, "w") as f:
+            json.dump(j, f)
+        a, b = os.path.join(work, "with"), os.path.join(work, "without")
+        args = ["--stages", "none,VO", "--photons", "2000", "--reference", "none"] + small
+        run(vkd, [half, "--out", a] + args)
+        run(vkd, [noq, "--out", b] + args)
+        same_bytes(a, b, ["none", "VO"])
+        print("a case without queries renders the same images")
     elif mode == "estimate":
         import json
         case = os.path.join(src, "cases", "occlusion", "case.json")

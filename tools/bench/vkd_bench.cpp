@@ -190,7 +190,7 @@ void bench_grazing() {
     quad({-0.6, -1, 0}, {-0.6, 1, 0}, {-0.6, 1, 0.3 * height}, {-0.6, -1, 0.3 * height});
     c.kernel.h = {0.5, 0.5, 0.5};
     c.observer = Vec3{-2.5, 0.1, height};
-    c.queries.push_back({{0, 0, 0}, {Vec3{2, 0, 2 * height}}, {}});
+    c.queries.push_back({{0, 0, 0}, {Vec3{2, 0, 2 * height}}, {}, {}});
     fast::EmbreeScene rays(c.scene.triangles);
     ExactReference ref(c.scene);
     const auto ex = flat_exact(ref.query(c.kernel, c.queries[0].x, c.observer, c.queries[0].ancestors, {}));

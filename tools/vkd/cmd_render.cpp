@@ -28,7 +28,7 @@ int run_render(const RenderOptions& o) {
   std::unique_ptr<tbb::global_control> threads;
   if (o.threads > 0)
     threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
-  Case c = load_case(o.case_path);
+  Case c = load_case(o.case_path, /*need_queries=*/false);  // render uses the camera, not the queries
   print_warnings(c);
   render::RenderCase rc = render::load_render_case(c);
   if (!o.keep_duplicates)
