@@ -406,6 +406,15 @@ struct ShadowSet {
 
 EP2 ep2(const QP2& p) { return EP2(EFT(p[0]), EFT(p[1])); }
 
+// The visible region of a receiver as one arrangement left it, for the next viewpoint (an
+// ancestor: V(y, x, a) is what a's shadows leave of it): the boundary edges of its visible faces,
+// each with the visible side on its left, and the viewpoint-independent points by key.
+struct VisibleRegion {
+  bool valid = false;
+  std::vector<std::pair<EP2, EP2>> edges;
+  std::map<std::pair<Vec3, Vec3>, EP2> canon;
+};
+
 // Sign of the orientation of c relative to the directed line a->b.
 int orient(const EP2& a, const EP2& b, const EP2& c) { return int(CGAL::orientation(a, b, c)); }
 
@@ -744,8 +753,11 @@ struct ExactReference::Impl {
   // The parts of receiver r that no shadow of `sets` covers (visible, into `vis`) and, when `hid`
   // is given, the parts that some shadow covers (into `hid`): one arrangement of the receiver's
   // boundary and the surviving shadow edges, faces labelled by winding numbers.
+  // `within`: the region of an earlier arrangement takes the place of the receiver (its boundary
+  // edges carry the receiver winding); `region`: where to leave this arrangement's visible region.
   void split_receiver(const Receiver& r, const std::vector<const ShadowSet*>& sets, const Q3& x, const Q3& invh,
-                      bool keep, Domain* vis, Domain* hid) const {
+                      bool keep, Domain* vis, Domain* hid, const VisibleRegion* within = nullptr,
+                      VisibleRegion* region = nullptr) const {
     bool none = true;
     for (const ShadowSet* s : sets) {
       if (s->hides_all) {
@@ -760,12 +772,17 @@ struct ExactReference::Impl {
     }
     std::vector<ArrCurve> curves;
     std::map<ShadowSet::Key, EP2> canon;  // one object per viewpoint-independent point across the sets
-    std::vector<EP2> ring;
-    for (const auto& p : r.ring) ring.push_back(ep2(p));
-    for (std::size_t k = 0; k < ring.size(); ++k) {
-      const EP2 &a = ring[k], &b = ring[(k + 1) % ring.size()];
-      const int d = CGAL::compare_xy(a, b) == CGAL::SMALLER ? 1 : -1;  // ccw: inside on the left
+    auto receiver_edge = [&](const EP2& a, const EP2& b) {  // the receiver's inside on its left
+      const int d = CGAL::compare_xy(a, b) == CGAL::SMALLER ? 1 : -1;
       curves.emplace_back(SharedEndpointTraits::X_monotone_curve_2(a, b), Winding{0, d});
+    };
+    if (within) {
+      canon = within->canon;
+      for (const auto& e : within->edges) receiver_edge(e.first, e.second);
+    } else {
+      std::vector<EP2> ring;
+      for (const auto& p : r.ring) ring.push_back(ep2(p));
+      for (std::size_t k = 0; k < ring.size(); ++k) receiver_edge(ring[k], ring[(k + 1) % ring.size()]);
     }
     for (const ShadowSet* s : sets) s->curves(curves, canon);
     Arrangement arr;
@@ -819,6 +836,20 @@ struct ExactReference::Impl {
         if (!h.empty()) rings.push_back(std::move(h));
       }
       integrate(r.frame, rings, x, invh, r.t, keep, *d, r.filters);
+    }
+    if (region) {
+      region->valid = true;
+      region->canon = std::move(canon);
+      for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
+        if (f->data().region != Region::Visible || f->is_unbounded()) continue;
+        auto add = [&](Arrangement::Ccb_halfedge_circulator c) {  // the face lies on each halfedge's left
+          const auto first = c;
+          do region->edges.emplace_back(c->source()->point(), c->target()->point());
+          while (++c != first);
+        };
+        for (auto c = f->outer_ccbs_begin(); c != f->outer_ccbs_end(); ++c) add(*c);
+        for (auto c = f->inner_ccbs_begin(); c != f->inner_ccbs_end(); ++c) add(*c);
+      }
     }
   }
 
@@ -979,9 +1010,11 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
     const std::size_t nr = rs.size();
     std::vector<ShadowSet> sy(nr);
     std::vector<Domain> dy(nr), dh(opt.hidden ? nr : 0);
+    std::vector<VisibleRegion> vr(ancestors.empty() || !opt.ancestors ? 0 : nr);  // D(y, x) on each, for the ancestors
     tbb::parallel_for(std::size_t(0), nr, [&](std::size_t i) {
       sy[i] = impl_->shadows(rs[i], y);
-      impl_->split_receiver(rs[i], {&sy[i]}, x, invh, opt.keep_pieces, &dy[i], opt.hidden ? &dh[i] : nullptr);
+      impl_->split_receiver(rs[i], {&sy[i]}, x, invh, opt.keep_pieces, &dy[i], opt.hidden ? &dh[i] : nullptr, nullptr,
+                            vr.empty() ? nullptr : &vr[i]);
     });
     auto gather = [](const std::vector<Domain>& parts, Domain& d) {
       for (const auto& p : parts) {
@@ -1012,7 +1045,10 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
           shadowed[i] = sa.any;
           if (sa.hides_all) return;
           if (sa.no_edges()) da[i] = dy[i];  // a sees all of it: V(y, x, a) is D(y, x) there
-          else impl_->split_receiver(rs[i], {&sy[i], &sa}, x, invh, opt.keep_pieces, &da[i], nullptr);
+          else if (vr[i].valid)  // a's shadows on y's visible region (its boundary, not y's shadows)
+            impl_->split_receiver(rs[i], {&sa}, x, invh, opt.keep_pieces, &da[i], nullptr, &vr[i]);
+          else  // y sees all of the receiver
+            impl_->split_receiver(rs[i], {&sa}, x, invh, opt.keep_pieces, &da[i], nullptr);
         });
         Domain d;
         gather(da, d);
