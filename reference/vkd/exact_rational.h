@@ -1,0 +1,160 @@
+// exact_rational.h: exact rationals and the certified floating-point filters on them (half-spaces, 3-D clipping, rings).
+// Internal to the exact reference: included by reference/vkd/exact_domains.cpp only (one CGAL
+// translation unit).
+#pragma once
+#include <gmpxx.h>
+
+#include <CGAL/Interval_nt.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "vkd/cgal_kernel.h"
+#include "vkd/geometry.h"
+#include "vkd/polygon_integral.h"
+
+namespace vkd::exact_detail {
+
+using Q = mpq_class;
+using Q3 = std::array<Q, 3>;
+using QTri = std::array<Q3, 3>;
+using QP2 = Pt2<Q>;
+using QRing = std::vector<QP2>;
+
+using EK = cgal::ExactKernel;
+using IK = cgal::InputKernel;
+using EFT = EK::FT;
+using EP2 = EK::Point_2;
+
+Q3 q3(const Vec3& v) { return {Q(v[0]), Q(v[1]), Q(v[2])}; }
+Q3 sub(const Q3& a, const Q3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Q3 crossq(const Q3& a, const Q3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+Q dotq(const Q3& a, const Q3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// Conservative double bounds of a rational (outward by one ulp).
+double down(const Q& q) { return std::nextafter(q.get_d(), -HUGE_VAL); }
+double up(const Q& q) { return std::nextafter(q.get_d(), HUGE_VAL); }
+
+using IV = CGAL::Interval_nt<>;  // certified interval arithmetic: a filter, never a decision
+using IV3 = std::array<IV, 3>;
+IV iv(const Q& q) { return IV(CGAL::to_interval(q)); }
+
+// A linear functional f(q) = n . (q - o) on 3-D points, with an interval copy to filter signs.
+struct Halfspace {
+  Q3 n, o;
+  IV3 ni, oi;
+  double nd[3], od[3];  // n and o rounded to double (relative error <= 2^-52 each): the box filter
+  Halfspace(const Q3& n_, const Q3& o_) : n(n_), o(o_) { set_intervals(); }
+  void set_intervals() {
+    for (int m = 0; m < 3; ++m) {
+      ni[m] = iv(n[m]);
+      oi[m] = iv(o[m]);
+      nd[m] = n[m].get_d();
+      od[m] = o[m].get_d();
+    }
+  }
+  void flip() {
+    n = {-n[0], -n[1], -n[2]};
+    set_intervals();
+  }
+  Q eval(const Q3& q) const { return dotq(n, sub(q, o)); }
+  // f(q) on double input points, as an interval that certainly contains the exact value.
+  IV eval(const Vec3& q) const {
+    return ni[0] * (IV(q[0]) - oi[0]) + ni[1] * (IV(q[1]) - oi[1]) + ni[2] * (IV(q[2]) - oi[2]);
+  }
+};
+
+// Upper bound of f over an axis-aligned box (f is linear and separable), certified: plain double
+// arithmetic with an a-priori bound on its error. With u = 2^-53, n~ and o~ the doubles of n and o
+// (|n - n~| <= 2u|n~|, |o - o~| <= 2u|o~|) and c the box corner that maximizes each term, the
+// exact value sum n_m (c_m - o_m) differs from the double evaluation by at most
+// 8u sum |n~_m| (|c_m| + |o~_m|) (input rounding 4u, the subtraction, product and three-term sum
+// 4u more, each to first order; 16u is used, and an absolute 1e-300 for underflow). The bound is
+// only ever used to prune (a node certainly outside), never to decide a predicate.
+double upper_bound_on_box(const Halfspace& h, const CGAL::Bbox_3& b) {
+  double sum = 0, mag = 0;
+  for (int m = 0; m < 3; ++m) {
+    const double c = h.nd[m] >= 0 ? b.max(m) : b.min(m);
+    sum += h.nd[m] * (c - h.od[m]);
+    mag += std::fabs(h.nd[m]) * (std::fabs(c) + std::fabs(h.od[m]));
+  }
+  return sum + (16 * 0x1p-53 * mag + 1e-300);
+}
+
+IV3 iv3(const Q3& q) { return {iv(q[0]), iv(q[1]), iv(q[2])}; }
+IV eval_iv(const Halfspace& h, const IV3& q) {
+  return h.ni[0] * (q[0] - h.oi[0]) + h.ni[1] * (q[1] - h.oi[1]) + h.ni[2] * (q[2] - h.oi[2]);
+}
+
+// Clips a convex 3-D polygon by f >= 0 (Sutherland-Hodgman, exact). An interval filter first
+// settles the common cases where every vertex is certainly inside or certainly outside.
+std::vector<Q3> clip3(const std::vector<Q3>& poly, const Halfspace& h) {
+  std::vector<Q3> out;
+  const std::size_t n = poly.size();
+  if (n == 0) return out;
+  bool all_in = true, all_out = true;
+  for (const auto& p : poly) {
+    IV f = eval_iv(h, iv3(p));
+    all_in = all_in && f.inf() >= 0;
+    all_out = all_out && f.sup() < 0;
+  }
+  if (all_in) return poly;
+  if (all_out) return out;
+  std::vector<Q> f(n);
+  for (std::size_t i = 0; i < n; ++i) f[i] = h.eval(poly[i]);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t j = (i + 1) % n;
+    if (f[i] >= 0) out.push_back(poly[i]);
+    if ((f[i] > 0 && f[j] < 0) || (f[i] < 0 && f[j] > 0)) {
+      Q t = f[i] / (f[i] - f[j]);
+      Q3 p;
+      for (int m = 0; m < 3; ++m) p[m] = poly[i][m] + t * (poly[j][m] - poly[i][m]);
+      out.push_back(p);
+    }
+  }
+  std::vector<Q3> clean;
+  for (auto& p : out)
+    if (clean.empty() || clean.back() != p) clean.push_back(p);
+  while (clean.size() > 1 && clean.front() == clean.back()) clean.pop_back();
+  return clean;
+}
+
+// Removes repeated and collinear vertices; returns a ring with >= 3 vertices or an empty one.
+QRing simplify_ring(const QRing& in) {
+  QRing r;
+  for (auto& p : in)
+    if (r.empty() || r.back() != p) r.push_back(p);
+  while (r.size() > 1 && r.front() == r.back()) r.pop_back();
+  bool changed = true;
+  while (changed && r.size() >= 3) {
+    changed = false;
+    for (std::size_t i = 0; i < r.size() && r.size() >= 3; ++i) {
+      const QP2& a = r[(i + r.size() - 1) % r.size()];
+      const QP2& b = r[i];
+      const QP2& c = r[(i + 1) % r.size()];
+      if (cross2(a, b, c) == 0) {
+        r.erase(r.begin() + long(i));
+        changed = true;
+        break;
+      }
+    }
+  }
+  if (r.size() < 3) r.clear();
+  return r;
+}
+
+Q ring_area2(const QRing& r) {
+  Q s = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const QP2& a = r[i];
+    const QP2& b = r[(i + 1) % r.size()];
+    s += a[0] * b[1] - a[1] * b[0];
+  }
+  return s;
+}
+
+}  // namespace vkd::exact_detail
