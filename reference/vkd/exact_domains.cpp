@@ -246,8 +246,13 @@ struct ExactReference::Impl {
         if (certain_below) {
           // The base-clipped occluder's vertices, projected, as intervals.
           std::vector<std::array<IV, 2>> P;
+          bool defined = true;  // false when a denominator's interval holds 0: the filter then says nothing
           auto proj = [&](const Vec3& a, const IV& sa, const Vec3& b, const IV& sb) {  // (b sa - a sb) / (sa - sb)
             const IV den = sa - sb;
+            if (!(den.inf() > 0 || den.sup() < 0)) {
+              defined = false;
+              return std::array<IV, 2>{IV(0), IV(0)};
+            }
             return std::array<IV, 2>{(IV(b[fi]) * sa - IV(a[fi]) * sb) / den, (IV(b[fj]) * sa - IV(a[fj]) * sb) / den};
           };
           for (int k = 0; k < 3; ++k) {
@@ -265,7 +270,7 @@ struct ExactReference::Impl {
             const auto &a = P[k], &b = P[(k + 1) % P.size()];
             a2 += a[0] * b[1] - a[1] * b[0];
           }
-          if (P.size() >= 3 && (a2.inf() > 0 || a2.sup() < 0)) {
+          if (defined && P.size() >= 3 && (a2.inf() > 0 || a2.sup() < 0)) {
             if (a2.sup() < 0) std::reverse(P.begin(), P.end());
             auto separates = [&](const std::vector<std::array<IV, 2>>& A, const std::vector<std::array<IV, 2>>& B) {
               for (std::size_t e = 0; e < A.size(); ++e) {
