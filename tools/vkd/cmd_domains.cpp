@@ -12,7 +12,6 @@
 #include "vkd/exact_cells.h"
 #include "vkd/exact_domains.h"
 
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 namespace vkd::cli {
@@ -62,9 +61,7 @@ int run_domains(const DomainsOptions& o) {
   eo.hidden = true;
   const std::size_t first = o.query < 0 ? 0 : std::size_t(o.query);
   const std::size_t last = o.query < 0 ? c.queries.size() : first + 1;
-  std::unique_ptr<tbb::global_control> threads;
-  if (o.threads > 0)
-    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
+  const auto threads = thread_cap(o.threads);
   // Queries are computed in parallel, a batch at a time (their pieces are kept until written),
   // and written in order by this thread (the files do not depend on the number of threads).
   const std::size_t batch = 8;

@@ -6,7 +6,6 @@
 #include "estimate/mc_normalizer.h"
 #include "vkd/error.h"
 
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 namespace vkd::cli {
@@ -46,9 +45,7 @@ int run_estimate(const EstimateOptions& o) {
   j["photons"] = map.photons().size();
   j["coplanar_ancestors"] = coplanar_ancestors_name(coplanar);
   j["queries"] = ojson::array();
-  std::unique_ptr<tbb::global_control> threads;
-  if (o.threads > 0)
-    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
+  const auto threads = thread_cap(o.threads);
   // Queries in parallel (the estimator is const and its random streams depend on the query, not
   // on the thread); output, and the first error by query order, as a sequential run gives them.
   const std::size_t nq = c.queries.size();

@@ -10,7 +10,6 @@
 #include "fast/estimator.h"
 #include "fast/float_split.h"
 
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 namespace vkd::cli {
@@ -61,9 +60,7 @@ int run_factor(const FactorOptions& o) {
   ojson j;
   j["method"] = o.method;
   j["queries"] = ojson::array();
-  std::unique_ptr<tbb::global_control> threads;
-  if (o.threads > 0)
-    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
+  const auto threads = thread_cap(o.threads);
   if (o.method == "exact") {
     ExactReference ref(c.scene);
     ExactOptions eo;

@@ -1,6 +1,5 @@
 // vkd render CASE.json --out DIR: photon tracing, the paper's stages per pixel, progressive photon
 // mapping and images against a reference (src/render/renderer.h).
-#include <tbb/global_control.h>
 
 #include <iostream>
 #include <memory>
@@ -25,9 +24,7 @@ struct RenderOptions {
 };
 
 int run_render(const RenderOptions& o) {
-  std::unique_ptr<tbb::global_control> threads;
-  if (o.threads > 0)
-    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
+  const auto threads = thread_cap(o.threads);
   Case c = load_case(o.case_path, /*need_queries=*/false);  // render uses the camera, not the queries
   print_warnings(c);
   render::RenderCase rc = render::load_render_case(c);

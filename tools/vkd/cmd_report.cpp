@@ -1,7 +1,6 @@
 // vkd report CASE.json... --out DIR [--seeds R]: error against run time of the fast estimators,
 // judged by the exact factors. Writes report.csv, report.json, report.md and error_vs_time.png
 // (by tools/plot_report.py with /usr/bin/python3), each atomically.
-#include <tbb/global_control.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -34,9 +33,7 @@ int run_report(ReportOptions o) {
   if (o.s.seeds < 2) throw InputError("--seeds must be at least 2");
   for (int n : o.s.samples)
     if (n < 2) throw InputError("--samples must be at least 2");
-  std::unique_ptr<tbb::global_control> threads;
-  if (o.threads > 0)
-    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
+  const auto threads = thread_cap(o.threads);
   Report rep = build_report(o.cases, o.s, progress_bar());
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);

@@ -4,8 +4,11 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include <tbb/global_control.h>
 
 #include "vkd/case.h"
 #include "vkd/json_out.h"
@@ -21,6 +24,9 @@ struct Command {
 void print_warnings(const Case& c);
 /// A progress callback (done, total) that draws a bar on stderr when it is a terminal, else nothing.
 std::function<void(long, long)> progress_bar();
+/// The --threads cap: at most `threads` TBB workers while the returned object lives; 0 (the
+/// default) leaves TBB's default (all cores).
+std::unique_ptr<tbb::global_control> thread_cap(int threads);
 /// Writes JSON to `out` atomically, or to stdout when `out` is empty.
 void emit_json(const ojson& j, const std::string& out);
 

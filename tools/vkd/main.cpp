@@ -15,6 +15,11 @@ void print_warnings(const Case& c) {
   for (const auto& w : c.warnings) std::cerr << "vkd: warning: " << w << "\n";
 }
 
+std::unique_ptr<tbb::global_control> thread_cap(int threads) {
+  if (threads <= 0) return nullptr;
+  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+}
+
 std::function<void(long, long)> progress_bar() {
   const bool tty = isatty(2);
   return [tty](long done, long total) {
