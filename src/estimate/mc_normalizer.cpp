@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "estimate/density_estimate.h"  // ExactNormalizer
 #include "fast/counter_rng.h"
 #include "vkd/error.h"
 
@@ -17,6 +18,12 @@ McNormalizer::McNormalizer(const ExactReference& ref, const std::string& method,
 }
 
 McNormalizer::~McNormalizer() = default;
+
+std::unique_ptr<Normalizer> make_normalizer(const ExactReference& ref, const std::string& name, int samples,
+                                            std::uint64_t seed) {
+  if (name == "exact") return std::make_unique<ExactNormalizer>(ref);
+  return std::make_unique<McNormalizer>(ref, name, samples, seed);  // throws for an unknown name
+}
 
 Factors McNormalizer::factors(const KernelBox& k, const Vec3& x, std::size_t tri, const std::optional<Vec3>& y,
                               bool need_observer, const std::vector<Vec3>& ancestors) const {

@@ -29,4 +29,10 @@ class McNormalizer : public Normalizer {
   fast::EstimatorSettings set_;
 };
 
+/// The normalizer named `name`: "exact" (ExactNormalizer, the reference) or a Monte Carlo one
+/// ("mc", "mc-cv": McNormalizer with `samples` per factor and `seed`); InputError otherwise. The
+/// one place where vkd estimate and vkd render choose their factors.
+std::unique_ptr<Normalizer> make_normalizer(const ExactReference& ref, const std::string& name, int samples,
+                                            std::uint64_t seed);
+
 }  // namespace vkd

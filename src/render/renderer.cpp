@@ -98,9 +98,7 @@ RenderResult render(const Case& c, const RenderCase& rc, const RenderSettings& s
   res.reference_time_s = since(t0);
 
   // Normalizer.
-  std::unique_ptr<Normalizer> norm;
-  if (s.normalize == "exact") norm = std::make_unique<ExactNormalizer>(ref);
-  else norm = std::make_unique<McNormalizer>(ref, s.normalize, s.mc_samples, s.seed);
+  std::unique_ptr<Normalizer> norm = make_normalizer(ref, s.normalize, s.mc_samples, s.seed);
   ReuseNormalizer reuse(*norm, tris);
 
   for (Stage st : s.stages) {

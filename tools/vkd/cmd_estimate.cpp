@@ -30,14 +30,7 @@ int run_estimate(const EstimateOptions& o) {
   std::vector<Stage> stages = parse_stages(o.stages);
   PhotonMap map(load_photons(o.photons_path, c.scene.triangles.size()));
   ExactReference ref(c.scene);
-  std::unique_ptr<Normalizer> norm;
-  if (o.normalize == "exact")
-    norm = std::make_unique<ExactNormalizer>(ref);
-  // --- further normalizers ---------------------------------------------------------------------
-  else if (o.normalize == "mc" || o.normalize == "mc-cv")
-    norm = std::make_unique<McNormalizer>(ref, o.normalize, o.samples, o.seed);
-  else
-    throw InputError("unknown normalization '" + o.normalize + "' (exact, mc, mc-cv)");
+  std::unique_ptr<Normalizer> norm = make_normalizer(ref, o.normalize, o.samples, o.seed);
   DensityEstimator est(ref, *norm, c.kernel, c.observer, map, coplanar);
   ojson j;
   j["method"] = "estimate";
