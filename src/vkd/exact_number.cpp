@@ -173,6 +173,11 @@ void SqrtSum::add_times_norm(const mpq_class& c, const mpq_class v[3]) {
 }
 
 void SqrtSum::add(const SqrtSum& o) {
+  if (&o == this) {  // x.add(x): from a copy (the deferred list would grow while it is read)
+    const SqrtSum copy = o;
+    add(copy);
+    return;
+  }
   for (const auto& [m, c] : o.terms_) terms_[m] += c;
   deferred_.insert(deferred_.end(), o.deferred_.begin(), o.deferred_.end());
 }

@@ -41,3 +41,61 @@ TEST_CASE("SqrtSum termwise comparison", "[exact_number]") {
   REQUIRE(a.termwise_le(b));
   REQUIRE_FALSE(b.termwise_le(a));
 }
+
+namespace {
+
+// A deferred rational with an honest 192-bit enclosure of q, computed exactly on demand (counted).
+std::shared_ptr<const vkd::DeferredRational> deferred(const mpq_class& q, int* calls) {
+  mpfr_t lo, hi;
+  mpfr_init2(lo, 192);
+  mpfr_init2(hi, 192);
+  mpfr_set_q(lo, q.get_mpq_t(), MPFR_RNDD);
+  mpfr_set_q(hi, q.get_mpq_t(), MPFR_RNDU);
+  auto d = std::make_shared<const vkd::DeferredRational>(lo, hi, [q, calls] {
+    ++*calls;
+    return q;
+  });
+  mpfr_clear(lo);
+  mpfr_clear(hi);
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("SqrtSum deferred terms: the enclosure decides the rounding, else the exact value does", "[exact_number]") {
+  const mpq_class v[3] = {3, 4, 0};  // |v| = 5
+  int calls = 0;
+  // 1/3 * 5 * (2/7): decided by the enclosure, never computed exactly
+  SqrtSum a;
+  a.add_times_norm(mpq_class(2, 7), deferred(mpq_class(1, 3), &calls), v);
+  SqrtSum e;
+  e.add(mpq_class(10, 21), 1);
+  CHECK(a.to_double() == e.to_double());
+  CHECK(a.to_decimal(30) == e.to_decimal(30));
+  CHECK_FALSE(a.is_zero());
+  CHECK(calls == 0);
+  CHECK(a == e);  // an exact comparison computes it
+  CHECK(calls == 1);
+  // Just above the midpoint between 1 and the next double, by 2^-230: no 192-bit enclosure
+  // decides the rounding, the exact value does (up, to 1 + 2^-52).
+  mpq_class t = 1 + mpq_class(1) / (mpz_class(1) << 53) + mpq_class(1) / (mpz_class(1) << 230);
+  const mpq_class one[3] = {1, 0, 0};
+  calls = 0;
+  SqrtSum b;
+  b.add_times_norm(mpq_class(1), deferred(t, &calls), one);
+  CHECK(b.to_double() == 1 + std::ldexp(1.0, -52));
+  CHECK(calls == 1);
+  // a deferred zero: is_zero decides exactly
+  calls = 0;
+  SqrtSum z;
+  z.add_times_norm(mpq_class(1), deferred(0, &calls), one);
+  CHECK(z.is_zero());
+  CHECK(calls == 1);
+  CHECK(z.to_double() == 0.0);
+  // x.add(x) doubles
+  SqrtSum d2 = a;
+  d2.add(d2);
+  SqrtSum e2;
+  e2.add(mpq_class(20, 21), 1);
+  CHECK(d2 == e2);
+}
