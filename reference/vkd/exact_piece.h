@@ -22,21 +22,32 @@ struct ExactPieceGeometry {
   std::vector<std::vector<Pt2<mpq_class>>> rings;
 };
 
-/// Exact F and area of the polygon with holes `rings` of plane `f`, added to `factor` and `area`:
-/// the closed-form ring integrals (fan from the first vertex of the outer ring) times the area
-/// element |N| / |N_k|. `x` is the box centre, `invh` the inverse half-widths, both exact.
-inline void integrate_rings(const PlaneFrame<mpq_class>& f, const std::vector<std::vector<Pt2<mpq_class>>>& rings,
-                            const std::array<mpq_class, 3>& x, const std::array<mpq_class, 3>& invh,
-                            SqrtSum& factor, SqrtSum& area) {
+/// The exact ring integrals (kernel without (3/4)^3 and area, both in projection coordinates) of
+/// the polygon with holes `rings` of plane `f`, by a fan from the first vertex of the outer ring.
+/// `x` is the box centre, `invh` the inverse half-widths, both exact.
+inline RingIntegral<mpq_class> exact_ring_integral(const PlaneFrame<mpq_class>& f,
+                                                   const std::vector<std::vector<Pt2<mpq_class>>>& rings,
+                                                   const std::array<mpq_class, 3>& x, const std::array<mpq_class, 3>& invh) {
   using Q = mpq_class;
-  if (rings.empty() || rings[0].empty()) return;
   RingIntegral<Q> ri;
+  if (rings.empty() || rings[0].empty()) return ri;
   auto to_u = [&](const Pt2<Q>& p) {
     std::array<Q, 3> P = f.lift(p);
     return std::array<Q, 3>{(P[0] - x[0]) * invh[0], (P[1] - x[1]) * invh[1], (P[2] - x[2]) * invh[2]};
   };
   const Pt2<Q> o = rings[0][0];
   for (const auto& r : rings) add_ring(ri, r, o, to_u);
+  return ri;
+}
+
+/// Exact F and area of the polygon with holes `rings` of plane `f`, added to `factor` and `area`:
+/// the closed-form ring integrals times the area element |N| / |N_k|.
+inline void integrate_rings(const PlaneFrame<mpq_class>& f, const std::vector<std::vector<Pt2<mpq_class>>>& rings,
+                            const std::array<mpq_class, 3>& x, const std::array<mpq_class, 3>& invh,
+                            SqrtSum& factor, SqrtSum& area) {
+  using Q = mpq_class;
+  if (rings.empty() || rings[0].empty()) return;
+  const RingIntegral<Q> ri = exact_ring_integral(f, rings, x, invh);
   Q nk = f.N[f.k] < 0 ? Q(-f.N[f.k]) : f.N[f.k];
   Q kern = ri.kernel * Q(27, 64) / nk;
   Q ar = ri.area / nk;
@@ -87,15 +98,7 @@ inline void integrate_rings_deferred(std::shared_ptr<const ExactPieceGeometry> g
   if (!(mpfr_zero_p(K.lo()) && mpfr_zero_p(K.hi()))) {
     std::array<Q, 3> xc = x, hc = invh;
     auto c = std::make_shared<const DeferredRational>(K.lo(), K.hi(), [geom, xc, hc] {
-      RingIntegral<Q> re;
-      const PlaneFrame<Q>& fr = geom->frame;
-      auto to_uq = [&](const Pt2<Q>& p) {
-        std::array<Q, 3> P = fr.lift(p);
-        return std::array<Q, 3>{(P[0] - xc[0]) * hc[0], (P[1] - xc[1]) * hc[1], (P[2] - xc[2]) * hc[2]};
-      };
-      const Pt2<Q> o0 = geom->rings[0][0];
-      for (const auto& r : geom->rings) add_ring(re, r, o0, to_uq);
-      return Q(re.kernel);
+      return exact_ring_integral(geom->frame, geom->rings, xc, hc).kernel;
     });
     factor.add_times_norm(Q(27, 64) / nk, std::move(c), v);
   }
