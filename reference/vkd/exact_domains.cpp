@@ -272,19 +272,11 @@ struct ExactReference::Impl {
           }
           if (defined && P.size() >= 3 && (a2.inf() > 0 || a2.sup() < 0)) {
             if (a2.sup() < 0) std::reverse(P.begin(), P.end());
-            auto separates = [&](const std::vector<std::array<IV, 2>>& A, const std::vector<std::array<IV, 2>>& B) {
-              for (std::size_t e = 0; e < A.size(); ++e) {
-                bool all_out = true;
-                for (const auto& p : B)
-                  if (!(orient_iv(A[e], A[(e + 1) % A.size()], p).sup() <= 0)) {
-                    all_out = false;
-                    break;
-                  }
-                if (all_out) return true;
-              }
-              return false;
+            auto outside = [&](const std::array<IV, 2>& a, const std::array<IV, 2>& b, const std::array<IV, 2>& p) {
+              return orient_iv(a, b, p).sup() <= 0;  // certainly on the closed outer side
             };
-            if (separates(P, cover_iv) || separates(cover_iv, P)) continue;  // certainly misses the cover
+            if (edge_separates(P, cover_iv, outside) || edge_separates(cover_iv, P, outside))
+              continue;  // certainly misses the cover
           }
         }
       }
@@ -452,10 +444,24 @@ struct ExactReference::Impl {
       } while (++c != first);
       return simplify_ring(q);
     };
+    if (region) {
+      region->valid = true;
+      region->canon = std::move(canon);
+    }
     for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
       const Region g = f->data().region;
+      if (f->is_unbounded()) continue;
+      if (region && g == Region::Visible) {  // the face lies on the left of each of its halfedges
+        auto add = [&](Arrangement::Ccb_halfedge_circulator c) {
+          const auto first = c;
+          do region->edges.emplace_back(c->source()->point(), c->target()->point());
+          while (++c != first);
+        };
+        for (auto c = f->outer_ccbs_begin(); c != f->outer_ccbs_end(); ++c) add(*c);
+        for (auto c = f->inner_ccbs_begin(); c != f->inner_ccbs_end(); ++c) add(*c);
+      }
       Domain* d = g == Region::Visible ? vis : g == Region::Hidden ? hid : nullptr;
-      if (!d || f->is_unbounded()) continue;
+      if (!d) continue;
       std::vector<QRing> rings;
       for (auto c = f->outer_ccbs_begin(); c != f->outer_ccbs_end(); ++c) rings.push_back(ring_of(*c));
       if (rings.empty() || rings[0].empty()) continue;
@@ -464,20 +470,6 @@ struct ExactReference::Impl {
         if (!h.empty()) rings.push_back(std::move(h));
       }
       integrate(r.frame, rings, x, invh, r.t, keep, *d, r.filters);
-    }
-    if (region) {
-      region->valid = true;
-      region->canon = std::move(canon);
-      for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
-        if (f->data().region != Region::Visible || f->is_unbounded()) continue;
-        auto add = [&](Arrangement::Ccb_halfedge_circulator c) {  // the face lies on each halfedge's left
-          const auto first = c;
-          do region->edges.emplace_back(c->source()->point(), c->target()->point());
-          while (++c != first);
-        };
-        for (auto c = f->outer_ccbs_begin(); c != f->outer_ccbs_end(); ++c) add(*c);
-        for (auto c = f->inner_ccbs_begin(); c != f->inner_ccbs_end(); ++c) add(*c);
-      }
     }
   }
 

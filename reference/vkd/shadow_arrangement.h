@@ -75,26 +75,20 @@ struct SharedEndpointTraits : CGAL::Arr_segment_traits_2<EK> {
   // Identical point objects (a shared vertex) compare equal at once; CGAL's filtered predicates
   // would find their intervals overlapping and evaluate them exactly first. Everything else goes
   // to the base functors.
-  class Compare_x_2 {
-    Base::Compare_x_2 b_;
+  template <class BaseCompare>
+  class SameFirst {  // a point comparison that answers EQUAL for the very same object at once
+    BaseCompare b_;
 
    public:
-    explicit Compare_x_2(const Base& t) : b_(t.compare_x_2_object()) {}
+    explicit SameFirst(BaseCompare b) : b_(std::move(b)) {}
     CGAL::Comparison_result operator()(const EP2& p, const EP2& q) const {
       return same(p, q) ? CGAL::EQUAL : b_(p, q);
     }
   };
-  Compare_x_2 compare_x_2_object() const { return Compare_x_2(*this); }
-  class Compare_xy_2 {
-    Base::Compare_xy_2 b_;
-
-   public:
-    explicit Compare_xy_2(const Base& t) : b_(t.compare_xy_2_object()) {}
-    CGAL::Comparison_result operator()(const EP2& p, const EP2& q) const {
-      return same(p, q) ? CGAL::EQUAL : b_(p, q);
-    }
-  };
-  Compare_xy_2 compare_xy_2_object() const { return Compare_xy_2(*this); }
+  using Compare_x_2 = SameFirst<Base::Compare_x_2>;
+  using Compare_xy_2 = SameFirst<Base::Compare_xy_2>;
+  Compare_x_2 compare_x_2_object() const { return Compare_x_2(Base::compare_x_2_object()); }
+  Compare_xy_2 compare_xy_2_object() const { return Compare_xy_2(Base::compare_xy_2_object()); }
   class Compare_y_at_x_2 {
     Base::Compare_y_at_x_2 b_;
 
@@ -207,23 +201,28 @@ struct VisibleRegion {
 // Sign of the orientation of c relative to the directed line a->b.
 int orient(const EP2& a, const EP2& b, const EP2& c) { return int(CGAL::orientation(a, b, c)); }
 
+// True when some edge line of the convex counter-clockwise polygon A has every point of B on its
+// closed outer side; `outside(a, b, p)` says p is on that side of the directed line a->b (for
+// exact points exactly, for intervals certainly).
+template <class P, class Outside>
+bool edge_separates(const std::vector<P>& A, const std::vector<P>& B, const Outside& outside) {
+  for (std::size_t e = 0; e < A.size(); ++e) {
+    bool all_out = true;
+    for (const P& p : B)
+      if (!outside(A[e], A[(e + 1) % A.size()], p)) {
+        all_out = false;
+        break;
+      }
+    if (all_out) return true;
+  }
+  return false;
+}
+
 // True when the convex counter-clockwise polygons P and C overlap with positive area: no edge line
 // of either one has the other entirely on its closed outer side.
 bool overlap_with_area(const std::vector<EP2>& P, const std::vector<EP2>& C) {
-  auto separates = [](const std::vector<EP2>& A, const std::vector<EP2>& B) {
-    for (std::size_t e = 0; e < A.size(); ++e) {
-      const EP2 &a = A[e], &b = A[(e + 1) % A.size()];
-      bool all_out = true;
-      for (const EP2& p : B)
-        if (orient(a, b, p) > 0) {
-          all_out = false;
-          break;
-        }
-      if (all_out) return true;
-    }
-    return false;
-  };
-  return !separates(P, C) && !separates(C, P);
+  auto outside = [](const EP2& a, const EP2& b, const EP2& p) { return orient(a, b, p) <= 0; };
+  return !edge_separates(P, C, outside) && !edge_separates(C, P, outside);
 }
 
 }  // namespace vkd::exact_detail
