@@ -35,6 +35,15 @@ ExactQueryResult run(const ExactReference& ref, const Case& c, std::size_t qi, b
   return ref.query(c.kernel, q.x, c.observer, q.ancestors, q.photons, o);
 }
 
+// A query of a scene built in the test, with the hidden domain and the pieces kept.
+ExactQueryResult run_kept(const ExactReference& ref, const KernelBox& k, const Vec3& x, const Vec3& y,
+                          const std::vector<Vec3>& ancestors) {
+  ExactOptions o;
+  o.keep_pieces = true;
+  o.hidden = true;
+  return ref.query(k, x, y, ancestors, {}, o);
+}
+
 }  // namespace
 
 TEST_CASE("hidden + observer == full, exactly, on an occluded case", "[reference][hidden]") {
@@ -151,10 +160,7 @@ TEST_CASE("checkerboard occluders: shadows touching at vertices, hidden area in 
   ExactReference ref(s);
   KernelBox k;
   k.h = {0.5, 0.5, 0.5};
-  ExactOptions o;
-  o.keep_pieces = true;
-  o.hidden = true;
-  ExactQueryResult r = ref.query(k, {0, 0, 0}, Vec3{0, 0, 3}, {{0, 0, 3}}, {}, o);
+  ExactQueryResult r = run_kept(ref, k, {0, 0, 0}, {0, 0, 3}, {{0, 0, 3}});
   REQUIRE(r.hidden);
   CHECK(r.hidden->area == rational(n, 64));
   CHECK(r.observer->area == rational(64 - n, 64));
@@ -195,10 +201,7 @@ TEST_CASE("a shadow inside the receiver is a hole of the visible piece; its cell
   ExactReference ref(s);
   KernelBox k;
   k.h = {1, 1, 0.5};
-  ExactOptions o;
-  o.keep_pieces = true;
-  o.hidden = true;
-  ExactQueryResult r = ref.query(k, {0, 0, 0}, Vec3{0, 0, 2}, {}, {}, o);
+  ExactQueryResult r = run_kept(ref, k, {0, 0, 0}, {0, 0, 2}, {});
   CHECK(r.hidden->area == rational(1, 4));
   CHECK(r.observer->area == rational(4 * 4 - 1, 4));
   bool holes = false;
