@@ -280,8 +280,27 @@ void write_case(const std::string& path, const Case& c, const std::string& scene
   std::ofstream(path) << j.dump(1) << "\n";
 }
 
-void bench_sponza_sets(const std::string& src, const std::string& shared) {
-  Case floor = load_case(shared + "/perf/sponza_floor.json");
+// tools/bench's Sponza centroid queries: centroids of three seeded random triangles, h = 2,
+// observer (0, 60, 0), one ancestor.
+Case sponza_centroids(const Scene& scene) {
+  Case cen;
+  cen.path = "sponza centroids";
+  cen.scene = scene;
+  cen.kernel.h = {2, 2, 2};
+  cen.observer = Vec3{0, 60, 0};
+  std::mt19937_64 g(3);
+  for (int i = 0; i < 3; ++i) {
+    const Triangle& tr = scene.triangles[g() % scene.triangles.size()];
+    Query q;
+    q.x = (1.0 / 3) * (tr[0] + tr[1] + tr[2]);
+    q.ancestors = {Vec3{30, 80, 10}};
+    cen.queries.push_back(q);
+  }
+  return cen;
+}
+
+// `floor`: the shared floor case (../shared/perf/sponza_floor.json), its scene Sponza.
+void bench_sponza_sets(const Case& floor, const std::string& shared) {
   const Scene& scene = floor.scene;
   fast::EmbreeScene rays(scene.triangles);
   ExactReference ref(scene);
@@ -311,22 +330,9 @@ void bench_sponza_sets(const std::string& src, const std::string& shared) {
   }
   write_case("bench_sponza_pixels.json", pix, shared + "/scenes/sponza.obj");
   bench_query_set(pix, "sponza pixels", rays, ref);
-  // tools/bench's random triangle centroids (as in [4]): observer (0, 60, 0), h = 2, one ancestor.
-  Case cen;
-  cen.scene = scene;
-  cen.kernel.h = {2, 2, 2};
-  cen.observer = Vec3{0, 60, 0};
-  std::mt19937_64 g(3);
-  for (int i = 0; i < 3; ++i) {
-    const Triangle& tr = scene.triangles[g() % scene.triangles.size()];
-    Query q;
-    q.x = (1.0 / 3) * (tr[0] + tr[1] + tr[2]);
-    q.ancestors = {Vec3{30, 80, 10}};
-    cen.queries.push_back(q);
-  }
+  const Case cen = sponza_centroids(scene);
   write_case("bench_sponza_centroids.json", cen, shared + "/scenes/sponza.obj");
   bench_query_set(cen, "sponza centroids", rays, ref);
-  (void)src;
 }
 
 }  // namespace
@@ -336,7 +342,7 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   // [6] runs outside the one-thread cap below (it measures one core and two cores itself).
   if (argc > 3 && std::string(argv[3]) == "sponza-sets") {  // tools/bench/run sponza-sets: [6] alone
-    bench_sponza_sets(src, shared);
+    bench_sponza_sets(load_case(shared + "/perf/sponza_floor.json"), shared);
     return 0;
   }
   auto one = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, 1);
@@ -346,25 +352,13 @@ int main(int argc, char** argv) {
   bench_closed_form();
   bench_grazing();
   bench_exact_vs_mc(def, "cases/default");
-  // Sponza: a few queries on surface points (centroids of seeded random triangles).
+  // Sponza (loaded once): the rays of the centroid queries, then [6] (whose centroid set is the
+  // one [4] used to time).
   try {
-    Case sp;
-    sp.path = shared + "/scenes/sponza.obj";
-    sp.scene = load_mesh(sp.path);
-    sp.kernel.h = {2, 2, 2};
-    sp.observer = Vec3{0, 60, 0};
-    std::mt19937_64 g(3);
-    for (int i = 0; i < 3; ++i) {
-      const Triangle& t = sp.scene.triangles[g() % sp.scene.triangles.size()];
-      Query q;
-      q.x = (1.0 / 3) * (t[0] + t[1] + t[2]);
-      q.ancestors = {Vec3{30, 80, 10}};
-      sp.queries.push_back(q);
-    }
-    bench_rays(sp);
-    bench_exact_vs_mc(sp, "sponza.obj");
+    const Case floor = load_case(shared + "/perf/sponza_floor.json");
+    bench_rays(sponza_centroids(floor.scene));
     one.reset();
-    bench_sponza_sets(src, shared);
+    bench_sponza_sets(floor, shared);
   } catch (const std::exception& e) {
     std::printf("[4] sponza: skipped (%s)\n", e.what());
   }
