@@ -217,44 +217,43 @@ void SqrtSum::bounds(double& lo_d, double& hi_d) const {
   hi_d = mpfr_get_d(hi.v, MPFR_RNDU);
 }
 
+namespace {
+
+// Both bounds rounded to `digits` significant decimal digits: true, with the JSON number in `out`,
+// when they round alike (then so does every value between them).
+bool same_decimal(const Mpfr& lo, const Mpfr& hi, int digits, std::string& out) {
+  mpfr_exp_t elo, ehi;
+  char* slo = mpfr_get_str(nullptr, &elo, 10, digits, lo.v, MPFR_RNDN);
+  char* shi = mpfr_get_str(nullptr, &ehi, 10, digits, hi.v, MPFR_RNDN);
+  std::string a(slo), b(shi);
+  mpfr_free_str(slo);
+  mpfr_free_str(shi);
+  if (a != b || elo != ehi) return false;
+  // a = d1 d2 ... dD, value = 0.d1d2... x 10^elo
+  out = a.substr(0, 1);
+  if (a.size() > 1) out += "." + a.substr(1);
+  const long e = long(elo) - 1;
+  if (e != 0) out += "e" + std::to_string(e);
+  return true;
+}
+
+}  // namespace
+
 std::string SqrtSum::to_decimal(int digits) const {
   if (digits < 1 || digits > 100) throw std::invalid_argument("digits must be in 1..100");
-  // The first pass uses the deferred terms' enclosures; if it does not decide, they are computed
-  // exactly and the refinement goes on as for an exact sum.
-  bool first = !deferred_.empty();
-  if (!first && terms_.empty()) return "0";
-  for (mpfr_prec_t p = 64 + mpfr_prec_t(digits * 3.33); p <= (1 << 20); p *= 2) {
+  const mpfr_prec_t p0 = 64 + mpfr_prec_t(digits * 3.33);
+  std::string out;
+  if (!deferred_.empty()) {  // first by the enclosures alone; if they do not decide, exactly
+    Mpfr lo(p0), hi(p0);
+    SqrtSumEval::run(*this, p0, lo, hi);
+    if (mpfr_sgn(lo.v) > 0 && same_decimal(lo, hi, digits, out)) return out;
+    materialize();
+  }
+  if (terms_.empty()) return "0";
+  for (mpfr_prec_t p = p0; p <= (1 << 20); p *= 2) {
     Mpfr lo(p), hi(p);
-    if (first) SqrtSumEval::run(*this, p, lo, hi);
-    else eval(terms_, p, lo, hi);
-    if (first && (mpfr_sgn(lo.v) <= 0)) {  // not certainly positive: decide exactly
-      materialize();
-      first = false;
-      if (terms_.empty()) return "0";
-      p /= 2;
-      continue;
-    }
-    mpfr_exp_t elo, ehi;
-    char* slo = mpfr_get_str(nullptr, &elo, 10, digits, lo.v, MPFR_RNDN);
-    char* shi = mpfr_get_str(nullptr, &ehi, 10, digits, hi.v, MPFR_RNDN);
-    std::string a(slo), b(shi);
-    mpfr_free_str(slo);
-    mpfr_free_str(shi);
-    if (a == b && elo == ehi) {
-      // a = d1 d2 ... dD, value = 0.d1d2... x 10^elo
-      std::string out;
-      out += a[0];
-      if (a.size() > 1) out += "." + a.substr(1);
-      long e = long(elo) - 1;
-      if (e != 0) out += "e" + std::to_string(e);
-      return out;
-    }
-    if (first) {  // the enclosures did not decide: compute the deferred terms exactly, same p again
-      materialize();
-      first = false;
-      if (terms_.empty()) return "0";
-      p /= 2;
-    }
+    eval(terms_, p, lo, hi);
+    if (same_decimal(lo, hi, digits, out)) return out;
   }
   throw std::runtime_error("SqrtSum::to_decimal: could not round (value on a rounding boundary?)");
 }
