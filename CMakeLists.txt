@@ -13,6 +13,7 @@ find_package(CLI11 REQUIRED)
 find_package(OpenMesh REQUIRED CONFIG)   # CGAL ships a broken FindOpenMesh: use the package's config
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)   # SHA-256 of case digests (vkd/case_digest.h)
 find_package(CGAL REQUIRED)
 find_package(Catch2 2 REQUIRED)
 find_library(MPFR_LIB mpfr REQUIRED)
@@ -41,15 +42,17 @@ add_library(vkd_core STATIC
   src/vkd/mesh_check.cpp
   src/vkd/json_lines.cpp
   src/vkd/case_io.cpp
+  src/vkd/case_digest.cpp
   src/vkd/json_out.cpp
   src/vkd/atomic_file.cpp
   src/vkd/closed_form.cpp
   src/vkd/photon_map.cpp
   src/check/result_check.cpp
+  src/check/golden_reference.cpp
 )
 target_include_directories(vkd_core PUBLIC src)
 target_link_libraries(vkd_core PUBLIC nlohmann_json::nlohmann_json ${GMPXX_LIB} ${MPFR_LIB} ${GMP_LIB}
-                      PRIVATE OpenMeshCore)
+                      PRIVATE OpenMeshCore OpenSSL::Crypto)
 
 # --- exact reference: the only code that names a CGAL kernel -------------------------------
 add_library(vkd_reference STATIC
@@ -136,6 +139,7 @@ enable_testing()
 add_executable(vkd_tests
   tests/src/polygon_integral_test.cpp
   tests/src/scene_io_test.cpp
+  tests/src/case_digest_test.cpp
   tests/src/exact_number_test.cpp
   tests/src/split_visibility_test.cpp
   tests/reference/exact_factor_test.cpp
@@ -172,6 +176,7 @@ foreach(scene cornell sponza)
 endforeach()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME cli_factor COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/tools/cli_test.py $<TARGET_FILE:vkd>)
+add_test(NAME golden_check_cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/tools/golden_check_test.py $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
 add_test(NAME estimators_cli COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/estimators_cli_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
 add_test(NAME domains_cli COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/domains_cli_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
 # ParaView checks of `vkd domains` (pvpython, headless under an Xvfb each test starts with -displayfd); exit 77 = skipped with the reason

@@ -29,6 +29,13 @@ std::string xml_escape(const std::string& s) {
   return o;
 }
 
+// JUnit's time: decimal seconds (no exponent), to the microsecond.
+std::string seconds(double t) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.6f", t);
+  return b;
+}
+
 }  // namespace
 
 double normal_two_sided_critical(double p) {
@@ -140,12 +147,15 @@ CheckReport check_results(const std::vector<ExpectedQuery>& expected, const json
   return rep;
 }
 
-std::string junit_xml(const CheckReport& r, const std::string& case_name) {
+std::string junit_xml(const CheckReport& r, const std::string& case_name, const CheckRun& run) {
   std::ostringstream x;
   x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   x << "<testsuites name=\"vkd check\" tests=\"" << r.entries.size() << "\" failures=\"" << r.failures << "\">\n";
   x << "  <testsuite name=\"" << xml_escape(case_name) << "\" tests=\"" << r.entries.size() << "\" failures=\""
-    << r.failures << "\" errors=\"0\">\n";
+    << r.failures << "\" errors=\"0\" time=\"" << seconds(run.time_s) << "\">\n";
+  x << "    <properties>\n      <property name=\"reference\" value=\"" << (run.stored ? "stored" : "recomputed") << "\"/>\n";
+  if (run.stored) x << "      <property name=\"reference_file\" value=\"" << xml_escape(run.reference_file) << "\"/>\n";
+  x << "    </properties>\n";
   for (const auto& e : r.entries) {
     x << "    <testcase classname=\"" << xml_escape(case_name) << "\" name=\"query " << e.query << " " << xml_escape(e.factor)
       << "\"";

@@ -54,7 +54,15 @@ CheckReport check_results(const std::vector<ExpectedQuery>& expected, const nloh
 /// The two-sided standard normal critical value c with P(|Z| > c) = p (0 < p < 1).
 double normal_two_sided_critical(double p);
 
-/// A JUnit XML report: one testsuite named after the case, one testcase per entry.
-std::string junit_xml(const CheckReport& r, const std::string& case_name);
+/// How a check ran: its wall-clock time and where the exact reference came from.
+struct CheckRun {
+  double time_s = 0;               ///< the whole check, case load included
+  bool stored = false;             ///< true: read from a golden file; false: recomputed
+  std::string reference_file;      ///< the golden file (when stored)
+};
+
+/// A JUnit XML report: one testsuite named after the case (with the run's time and, as
+/// properties, "reference" = "stored" | "recomputed" and "reference_file"), one testcase per entry.
+std::string junit_xml(const CheckReport& r, const std::string& case_name, const CheckRun& run);
 
 }  // namespace vkd

@@ -1,10 +1,12 @@
 // vkd check CASE.json RESULTS.json: a CI gate. Judges another renderer's factors (in the output
 // schema of `vkd factor`) against the exact ones. Exit 0: all pass; 1: some fail; 2: bad input.
+#include <chrono>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <sstream>
 
+#include "check/golden_reference.h"
 #include "check/result_check.h"
 #include "command.h"
 #include "vkd/atomic_file.h"
@@ -19,12 +21,13 @@ namespace {
 
 struct CheckCliOptions {
   std::string case_path, results_path, junit;
+  std::string reference;  // golden file (vkd factor --method exact output); empty: recompute
   CheckOptions opt;
 };
 
-nlohmann::json load_json(const std::string& path) {
+nlohmann::json load_json(const std::string& path, const std::string& what) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw input_error(path, 0, "cannot open results file");
+  if (!in) throw input_error(path, 0, "cannot open " + what + " file");
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string text = ss.str();
@@ -50,20 +53,28 @@ int run_check(const CheckCliOptions& o) {
   if (!(o.opt.rtol >= 0)) throw InputError("--rtol must be >= 0");
   if (!(o.opt.alpha > 0 && o.opt.alpha < 1)) throw InputError("--alpha must be in (0, 1)");
   if (!(o.opt.max_rel_stderr > 0)) throw InputError("--max-rel-stderr must be > 0");
+  const auto t0 = std::chrono::steady_clock::now();
   Case c = load_case(o.case_path);
   print_warnings(c);
-  const nlohmann::json results = load_json(o.results_path);
   std::vector<ExpectedQuery> expected;
-  ExactReference ref(c.scene);
-  for (const auto& q : c.queries) {
-    ExactQueryResult r = ref.query(c.kernel, q.x, c.observer, q.ancestors, {});
-    ExpectedQuery e;
-    e.full = r.full.factor.to_double();
-    if (r.observer) e.observer = r.observer->factor.to_double();
-    for (const auto& d : r.ancestors) e.ancestors.push_back(d.factor.to_double());
-    expected.push_back(e);
+  if (!o.reference.empty()) expected = load_golden(load_json(o.reference, "golden reference"), o.reference, c);
+  const nlohmann::json results = load_json(o.results_path, "results");
+  if (!o.reference.empty()) {
+    require_golden_covers(expected, c, results, o.reference);
+  } else {
+    ExactReference ref(c.scene);
+    for (const auto& q : c.queries) {
+      ExactQueryResult r = ref.query(c.kernel, q.x, c.observer, q.ancestors, {});
+      ExpectedQuery e;
+      e.full = r.full.factor.to_double();
+      if (r.observer) e.observer = r.observer->factor.to_double();
+      for (const auto& d : r.ancestors) e.ancestors.push_back(d.factor.to_double());
+      expected.push_back(e);
+    }
   }
   const CheckReport rep = check_results(expected, results, o.results_path, o.opt);
+  const CheckRun run{std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), !o.reference.empty(),
+                     o.reference};
   for (const auto& e : rep.entries) {
     if (e.pass) continue;
     std::cout << "FAIL " << o.case_path << " query " << e.query << " " << e.factor << ": expected " << fmt(e.expected)
@@ -75,7 +86,9 @@ int run_check(const CheckCliOptions& o) {
             << rep.stochastic << " z-tests at family-wise alpha " << fmt6(o.opt.alpha);
   if (rep.stochastic) std::cout << ", |z| <= " << fmt6(rep.z_crit);
   std::cout << "; rtol " << fmt6(o.opt.rtol) << ")\n";
-  if (!o.junit.empty()) write_file_atomic(o.junit, junit_xml(rep, o.case_path));
+  std::cout << "vkd check: exact reference " << (run.stored ? "stored in " + o.reference : std::string("recomputed"))
+            << ", " << format_g(run.time_s, 3) << " s\n";
+  if (!o.junit.empty()) write_file_atomic(o.junit, junit_xml(rep, o.case_path, run));
   return rep.failures == 0 ? 0 : 1;
 }
 
@@ -89,6 +102,9 @@ Command add_check(CLI::App& app) {
   sub->add_option("--rtol", o->opt.rtol, "relative tolerance of entries without stderr (default 1e-9)");
   sub->add_option("--alpha", o->opt.alpha, "family-wise level of the z-tests, Sidak-corrected (default 1e-3)");
   sub->add_option("--max-rel-stderr", o->opt.max_rel_stderr, "largest stderr accepted, relative to the factor (default 0.05)");
+  sub->add_option("--reference", o->reference,
+                  "golden file: the stored output of vkd factor CASE --method exact (its digest must match the "
+                  "case); the exact factors are read from it, not recomputed");
   sub->add_option("--junit", o->junit, "also write a JUnit XML report to this file (atomically)");
   return {sub, [o] { return run_check(*o); }};
 }

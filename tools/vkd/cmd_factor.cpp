@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "command.h"
+#include "vkd/case_digest.h"
 #include "vkd/closed_form.h"
 #include "vkd/error.h"
 #include "vkd/exact_domains.h"
@@ -59,6 +60,8 @@ int run_factor(const FactorOptions& o) {
   print_warnings(c);
   ojson j;
   j["method"] = o.method;
+  // What a golden file is checked against (vkd check --reference): the case's content.
+  if (o.method == "exact") j["digest"] = case_digest(c);
   j["queries"] = ojson::array();
   const auto threads = thread_cap(o.threads);
   if (o.method == "exact") {
