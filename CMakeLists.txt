@@ -43,6 +43,7 @@ add_library(vkd_core STATIC
   src/vkd/json_lines.cpp
   src/vkd/case_io.cpp
   src/vkd/case_digest.cpp
+  src/vkd/shard.cpp
   src/vkd/json_out.cpp
   src/vkd/atomic_file.cpp
   src/vkd/closed_form.cpp
@@ -121,6 +122,7 @@ target_link_libraries(vkd_stability PUBLIC vkd_reference vkd_fast vkd_core)
 add_executable(vkd
   tools/vkd/main.cpp
   tools/vkd/cmd_factor.cpp
+  tools/vkd/cmd_merge.cpp
   tools/vkd/cmd_estimate.cpp
   tools/vkd/cmd_domains.cpp
   # --- further subcommands: one line each
@@ -177,6 +179,7 @@ endforeach()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME cli_factor COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/tools/cli_test.py $<TARGET_FILE:vkd>)
 add_test(NAME golden_check_cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/tools/golden_check_test.py $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
+add_test(NAME shard_merge_cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/tools/shard_merge_test.py $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
 add_test(NAME estimators_cli COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/estimators_cli_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
 add_test(NAME domains_cli COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/domains_cli_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
 # ParaView checks of `vkd domains` (pvpython, headless under an Xvfb each test starts with -displayfd); exit 77 = skipped with the reason

@@ -9,6 +9,7 @@
 #include "command.h"
 #include "io/vtk_domains.h"
 #include "vkd/error.h"
+#include "vkd/shard.h"
 #include "vkd/exact_cells.h"
 #include "vkd/exact_domains.h"
 
@@ -23,6 +24,7 @@ struct DomainsOptions {
   std::string out;
   long query = -1;  // -1: all queries
   int threads = 0;  // 0: TBB's default (all cores)
+  std::string shard;  // "I/N": only the queries k with k mod N == I
 };
 
 std::vector<LabelledPoint> query_points(const Case& c, const Query& q) {
@@ -39,6 +41,8 @@ std::vector<LabelledPoint> query_points(const Case& c, const Query& q) {
 
 int run_domains(const DomainsOptions& o) {
   namespace fs = std::filesystem;
+  const Shard shard = o.shard.empty() ? Shard{} : parse_shard(o.shard, "--shard");
+  if (shard.sharded() && o.query >= 0) throw InputError("--shard and --query: give one of them");
   Case c = load_case(o.case_path);
   print_warnings(c);
   if (c.queries.empty()) throw InputError(o.case_path + ": the case has no queries");
@@ -59,24 +63,29 @@ int run_domains(const DomainsOptions& o) {
   ExactOptions eo;
   eo.keep_pieces = true;
   eo.hidden = true;
-  const std::size_t first = o.query < 0 ? 0 : std::size_t(o.query);
-  const std::size_t last = o.query < 0 ? c.queries.size() : first + 1;
+  // The queries written: one (--query), a shard's (--shard I/N: k mod N == I; the shards of one
+  // run write disjoint query folders and the same scene.vtp, so together, into one folder, they
+  // write what the unsharded run writes), or all.
+  std::vector<std::size_t> mine;
+  for (std::size_t qi = 0; qi < c.queries.size(); ++qi)
+    if (o.query < 0 ? shard.holds(qi) : qi == std::size_t(o.query)) mine.push_back(qi);
   const auto threads = thread_cap(o.threads);
   // Queries are computed in parallel, a batch at a time (their pieces are kept until written),
   // and written in order by this thread (the files do not depend on the number of threads).
   const std::size_t batch = 8;
   std::vector<ExactQueryResult> results;
-  for (std::size_t qi = first; qi < last; ++qi) {
+  for (std::size_t i = 0; i < mine.size(); ++i) {
+    const std::size_t qi = mine[i];
     const Query& q = c.queries[qi];
-    if ((qi - first) % batch == 0) {
-      const std::size_t n = std::min(batch, last - qi);
+    if (i % batch == 0) {
+      const std::size_t n = std::min(batch, mine.size() - i);
       results.assign(n, ExactQueryResult{});
       tbb::parallel_for(std::size_t(0), n, [&](std::size_t b) {
-        const Query& qb = c.queries[qi + b];
+        const Query& qb = c.queries[mine[i + b]];
         results[b] = ref.query(c.kernel, qb.x, c.observer, qb.ancestors, qb.photons, eo);
       }, tbb::simple_partitioner());
     }
-    ExactQueryResult& r = results[(qi - first) % batch];
+    ExactQueryResult& r = results[i % batch];
     const std::string name = "query-" + std::to_string(qi);
     fs::create_directories(dir / name);
     std::vector<std::pair<std::string, std::string>> blocks;
@@ -111,6 +120,8 @@ Command add_domains(CLI::App& app) {
   sub->add_option("--query", o->query, "only query I (0-based; default: all)")->check(CLI::NonNegativeNumber);
   sub->add_option("--threads", o->threads, "worker threads (default: all cores); the files do not depend on it")
       ->check(CLI::NonNegativeNumber);
+  sub->add_option("--shard", o->shard,
+                  "I/N: only the queries k with k mod N == I (the shards' folders together are the unsharded one)");
   return {sub, [o] { return run_domains(*o); }};
 }
 

@@ -4,7 +4,9 @@
 #include "command.h"
 #include "estimate/density_estimate.h"
 #include "estimate/mc_normalizer.h"
+#include "vkd/case_digest.h"
 #include "vkd/error.h"
+#include "vkd/shard.h"
 
 #include <tbb/parallel_for.h>
 
@@ -21,10 +23,12 @@ struct EstimateOptions {
   int samples = 512;
   std::uint64_t seed = 0;
   int threads = 0;  // 0: TBB's default (all cores)
+  std::string shard;  // "I/N": only the queries k with k mod N == I (a part for vkd merge)
 };
 
 int run_estimate(const EstimateOptions& o) {
   const CoplanarAncestors coplanar = parse_coplanar_ancestors(o.coplanar);
+  const Shard shard = o.shard.empty() ? Shard{} : parse_shard(o.shard, "--shard");
   Case c = load_case(o.case_path);
   print_warnings(c);
   std::vector<Stage> stages = parse_stages(o.stages);
@@ -41,20 +45,25 @@ int run_estimate(const EstimateOptions& o) {
   const auto threads = thread_cap(o.threads);
   // Queries in parallel (the estimator is const and its random streams depend on the query, not
   // on the thread); output, and the first error by query order, as a sequential run gives them.
-  const std::size_t nq = c.queries.size();
+  // The normalizer's random streams depend on the query's point, so a shard (the queries k with
+  // k mod N == I) gives the same numbers as the whole run.
+  std::vector<std::size_t> mine;
+  for (std::size_t q = 0; q < c.queries.size(); ++q)
+    if (shard.holds(q)) mine.push_back(q);
+  const std::size_t nq = mine.size();
   std::vector<PointEstimate> pes(nq);
   std::vector<std::string> errors(nq);
-  tbb::parallel_for(std::size_t(0), nq, [&](std::size_t q) {
+  tbb::parallel_for(std::size_t(0), nq, [&](std::size_t i) {
     try {
-      pes[q] = est.estimate(c.queries[q].x, stages);
+      pes[i] = est.estimate(c.queries[mine[i]].x, stages);
     } catch (const InputError& e) {
-      errors[q] = e.what();
+      errors[i] = e.what();
     }
   }, tbb::simple_partitioner());
-  for (std::size_t q = 0; q < nq; ++q)
-    if (!errors[q].empty()) throw InputError(c.path + ": queries[" + std::to_string(q) + "]: " + errors[q]);
-  for (std::size_t q = 0; q < nq; ++q) {
-    const PointEstimate& pe = pes[q];
+  for (std::size_t i = 0; i < nq; ++i)
+    if (!errors[i].empty()) throw InputError(c.path + ": queries[" + std::to_string(mine[i]) + "]: " + errors[i]);
+  for (std::size_t i = 0; i < nq; ++i) {
+    const PointEstimate& pe = pes[i];
     ojson jq;
     jq["triangle"] = pe.triangle;
     jq["F_t"] = number17(pe.F_t);
@@ -75,6 +84,13 @@ int run_estimate(const EstimateOptions& o) {
     jq["time_s"] = number17(pe.time_s);
     j["queries"].push_back(jq);
   }
+  if (shard.sharded())
+    mark_part(j, shard, c.queries.size(),
+              run_digest(case_digest(c), "estimate",
+                         {{"photons", sha256_digest(read_file_bytes(o.photons_path))}, {"stages", o.stages},
+                          {"normalize", o.normalize}, {"coplanar-ancestors", o.coplanar},
+                          {"samples", std::to_string(o.samples)}, {"seed", std::to_string(o.seed)}}),
+              mine);
   emit_json(j, o.out);
   return 0;
 }
@@ -96,6 +112,8 @@ Command add_estimate(CLI::App& app) {
   sub->add_option("--threads", o->threads, "worker threads (default: all cores); results do not depend on it")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--out", o->out, "write the JSON to this file (atomically) instead of stdout");
+  sub->add_option("--shard", o->shard,
+                  "I/N: only the queries k with k mod N == I, as a part for vkd merge (each query carries its index)");
   return {sub, [o] { return run_estimate(*o); }};
 }
 

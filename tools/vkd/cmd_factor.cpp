@@ -6,6 +6,7 @@
 #include "vkd/case_digest.h"
 #include "vkd/closed_form.h"
 #include "vkd/error.h"
+#include "vkd/shard.h"
 #include "vkd/exact_domains.h"
 #include "fast/estimate_json.h"
 #include "fast/estimator.h"
@@ -27,6 +28,7 @@ struct FactorOptions {
   unsigned long long seed = 0;
   int threads = 0;                  // 0: TBB's default (all cores)
   bool timing = false;              // stochastic methods: add time_s (not reproducible)
+  std::string shard;                // "I/N": only the queries k with k mod N == I (a part for vkd merge)
 };
 
 ojson exact_query_json(const ExactQueryResult& r, bool photons, int digits) {
@@ -56,8 +58,15 @@ ojson exact_query_json(const ExactQueryResult& r, bool photons, int digits) {
 }
 
 int run_factor(const FactorOptions& o) {
+  const Shard shard = o.shard.empty() ? Shard{} : parse_shard(o.shard, "--shard");
   Case c = load_case(o.case_path);
   print_warnings(c);
+  // The queries this run computes, in case order (all of them unless sharded). Stochastic
+  // methods draw each query's random stream from its index in the case, so a shard gives the
+  // same numbers as the whole run.
+  std::vector<std::size_t> mine;
+  for (std::size_t qi = 0; qi < c.queries.size(); ++qi)
+    if (shard.holds(qi)) mine.push_back(qi);
   ojson j;
   j["method"] = o.method;
   // What a golden file is checked against (vkd check --reference): the case's content.
@@ -70,15 +79,16 @@ int run_factor(const FactorOptions& o) {
     eo.ancestors = o.sides == "ancestors";
     // Queries are independent: computed in parallel, written in case order (exact results do not
     // depend on the number of threads; only time_s does).
-    std::vector<ojson> out(c.queries.size());
-    tbb::parallel_for(std::size_t(0), c.queries.size(), [&](std::size_t qi) {
-      const auto& q = c.queries[qi];
+    std::vector<ojson> out(mine.size());
+    tbb::parallel_for(std::size_t(0), mine.size(), [&](std::size_t i) {
+      const auto& q = c.queries[mine[i]];
       ExactQueryResult r = ref.query(c.kernel, q.x, c.observer, q.ancestors, q.photons, eo);
-      out[qi] = exact_query_json(r, !q.photons.empty(), o.digits);
+      out[i] = exact_query_json(r, !q.photons.empty(), o.digits);
     }, tbb::simple_partitioner());
     for (auto& jq : out) j["queries"].push_back(std::move(jq));
   } else if (o.method == "closed-form") {
-    for (const auto& q : c.queries) {
+    for (std::size_t qi : mine) {
+      const auto& q = c.queries[qi];
       auto t0 = std::chrono::steady_clock::now();
       ClosedForm r = closed_form_full(c.scene.triangles, c.kernel, q.x);
       double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -101,7 +111,7 @@ int run_factor(const FactorOptions& o) {
     j["samples"] = o.samples;
     j["seed"] = o.seed;
     j["queries"] = ojson::array();
-    for (std::size_t qi = 0; qi < c.queries.size(); ++qi) {
+    for (std::size_t qi : mine) {
       const auto& q = c.queries[qi];
       j["queries"].push_back(fast::estimate_json(est->estimate(fs, c.kernel, q.x, c.observer, q.ancestors, qi, set), o.timing));
     }
@@ -109,7 +119,8 @@ int run_factor(const FactorOptions& o) {
     fast::EmbreeScene rays(c.scene.triangles);
     const fast::FastScene fs{c.scene.triangles, rays};
     std::size_t failed = 0;
-    for (const auto& q : c.queries) {
+    for (std::size_t qi : mine) {
+      const auto& q = c.queries[qi];
       fast::FloatSplitEstimate r = fast::float_split(fs, c.kernel, q.x, c.observer, q.ancestors);
       ojson jq = fast::estimate_json(r.estimate, o.timing);
       jq.erase("samples");
@@ -122,6 +133,13 @@ int run_factor(const FactorOptions& o) {
   } else {
     throw InputError("unknown method '" + o.method + "' (exact, closed-form, float-split, mc, mc-stratified, mc-cv)");
   }
+  if (shard.sharded())
+    mark_part(j, shard, c.queries.size(),
+              run_digest(case_digest(c), "factor",
+                         {{"method", o.method}, {"digits", std::to_string(o.digits)}, {"sides", o.sides},
+                          {"samples", std::to_string(o.samples)}, {"seed", std::to_string(o.seed)},
+                          {"timing", o.timing ? "1" : "0"}}),
+              mine);
   emit_json(j, o.out);
   return 0;
 }
@@ -144,6 +162,8 @@ Command add_factor(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--timing", o->timing, "stochastic methods: add time_s per query (not reproducible)");
   sub->add_option("--out", o->out, "write the JSON to this file (atomically) instead of stdout");
+  sub->add_option("--shard", o->shard,
+                  "I/N: only the queries k with k mod N == I, as a part for vkd merge (each query carries its index)");
   return {sub, [o] { return run_factor(*o); }};
 }
 

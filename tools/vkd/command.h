@@ -29,6 +29,8 @@ std::function<void(long, long)> progress_bar();
 std::unique_ptr<tbb::global_control> thread_cap(int threads);
 /// Writes JSON to `out` atomically, or to stdout when `out` is empty.
 void emit_json(const ojson& j, const std::string& out);
+/// The bytes of a file. Throws InputError naming it ("cannot open WHAT file") when unreadable.
+std::string read_file_bytes(const std::string& path, const std::string& what = "input");
 
 Command add_factor(CLI::App& app);
 Command add_domains(CLI::App& app);
@@ -38,5 +40,6 @@ Command add_check(CLI::App& app);
 Command add_report(CLI::App& app);
 Command add_render(CLI::App& app);
 Command add_stability(CLI::App& app);
+Command add_merge(CLI::App& app);
 
 }  // namespace vkd::cli

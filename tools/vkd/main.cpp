@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <iostream>
 
 #include "command.h"
@@ -39,6 +41,15 @@ void emit_json(const ojson& j, const std::string& out) {
     write_file_atomic(out, text);
 }
 
+std::string read_file_bytes(const std::string& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw input_error(path, 0, "cannot open " + what + " file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw input_error(path, 0, "cannot read " + what + " file");
+  return ss.str();
+}
+
 }  // namespace vkd::cli
 
 int main(int argc, char** argv) {
@@ -54,6 +65,7 @@ int main(int argc, char** argv) {
   commands.push_back(vkd::cli::add_report(app));
   commands.push_back(vkd::cli::add_render(app));
   commands.push_back(vkd::cli::add_stability(app));
+  commands.push_back(vkd::cli::add_merge(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
