@@ -142,6 +142,7 @@ add_executable(vkd_tests
   tests/src/polygon_integral_test.cpp
   tests/src/scene_io_test.cpp
   tests/src/case_digest_test.cpp
+  tests/src/shard_test.cpp
   tests/src/exact_number_test.cpp
   tests/src/split_visibility_test.cpp
   tests/reference/exact_factor_test.cpp

@@ -184,7 +184,8 @@ class RawSax {
 
   bool null() { return put(ojson(nullptr)); }
   bool boolean(bool v) { return put(ojson(v)); }
-  bool number_integer(number_integer_t v) { return put(ojson(v)); }
+  // The lexer reports non-negative integers as unsigned: a signed zero here was written "-0".
+  bool number_integer(number_integer_t v) { return put(v == 0 ? raw_number("-0") : ojson(v)); }
   bool number_unsigned(number_unsigned_t v) { return put(ojson(v)); }
   bool number_float(number_float_t, const string_t& s) { return put(raw_number(s)); }
   bool string(string_t& v) { return put(ojson(v)); }
