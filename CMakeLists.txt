@@ -34,89 +34,73 @@ function(vkd_warnings)
   endforeach()
 endfunction()
 
-# --- core library: no CGAL, no Embree in these sources -------------------------------------
-add_library(vkd_core STATIC
-  src/vkd/error.cpp
-  src/vkd/exact_number.cpp
-  src/vkd/scene_io.cpp
-  src/vkd/mesh_check.cpp
-  src/vkd/json_lines.cpp
-  src/vkd/case_io.cpp
-  src/vkd/case_digest.cpp
-  src/vkd/shard.cpp
-  src/vkd/json_out.cpp
-  src/vkd/atomic_file.cpp
-  src/vkd/closed_form.cpp
-  src/vkd/photon_map.cpp
-  src/check/result_check.cpp
-  src/check/golden_reference.cpp
-)
-target_include_directories(vkd_core PUBLIC src)
-target_link_libraries(vkd_core PUBLIC nlohmann_json::nlohmann_json ${GMPXX_LIB} ${MPFR_LIB} ${GMP_LIB}
-                      PRIVATE OpenMeshCore OpenSSL::Crypto)
+# Every library is one folder and is named after it: vkd_library(FOLDER SOURCES f.cpp...
+# [PUBLIC deps...] [PRIVATE deps...]) makes the static library vkd_<name> of FOLDER's sources
+# (given relative to FOLDER), with the project's warnings, where <name> is the folder under src/
+# (src/fast -> vkd_fast), "reference" for reference/vkd, and "core" for src/vkd (the executable
+# built from tools/vkd is vkd). src/ is on every library's public include path; reference/ only
+# on vkd_reference's, the one library that names a CGAL kernel.
+function(vkd_library folder)
+  cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  if(folder STREQUAL "src/vkd")
+    set(name vkd_core)
+  elseif(folder STREQUAL "reference/vkd")
+    set(name vkd_reference)
+  else()
+    string(REGEX REPLACE "^src/" "" leaf "${folder}")
+    set(name vkd_${leaf})
+  endif()
+  list(TRANSFORM L_SOURCES PREPEND "${folder}/")
+  add_library(${name} STATIC ${L_SOURCES})
+  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/src)
+  if(folder STREQUAL "reference/vkd")
+    target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/reference)
+  endif()
+  target_link_libraries(${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
+  vkd_warnings(${name})
+endfunction()
+
+# --- core: types, scene and case I/O, closed form, JSON (no CGAL, no Embree) ---------------
+vkd_library(src/vkd SOURCES
+  error.cpp exact_number.cpp scene_io.cpp mesh_check.cpp json_lines.cpp case_io.cpp case_digest.cpp
+  shard.cpp json_out.cpp atomic_file.cpp closed_form.cpp photon_map.cpp
+  PUBLIC nlohmann_json::nlohmann_json ${GMPXX_LIB} ${MPFR_LIB} ${GMP_LIB}
+  PRIVATE OpenMeshCore OpenSSL::Crypto)
 
 # --- exact reference: the only code that names a CGAL kernel -------------------------------
-add_library(vkd_reference STATIC
-  reference/vkd/exact_domains.cpp
-  reference/vkd/exact_cells.cpp
-)
-target_include_directories(vkd_reference PUBLIC reference)
-target_link_libraries(vkd_reference PUBLIC vkd_core PRIVATE CGAL::CGAL TBB::tbb)
+vkd_library(reference/vkd SOURCES exact_domains.cpp exact_cells.cpp
+  PUBLIC vkd_core PRIVATE CGAL::CGAL TBB::tbb)
 target_compile_definitions(vkd_reference PRIVATE CGAL_USE_GMPXX=1)
 
-# --- density estimation (exact visibility; factors from a Normalizer) ------------------------
-add_library(vkd_estimate STATIC
-  src/estimate/density_estimate.cpp
-)
-target_link_libraries(vkd_estimate PUBLIC vkd_reference vkd_core)
-# Monte Carlo normalization (fast estimators) for vkd estimate / vkd render
-add_library(vkd_mc_normalizer STATIC src/estimate/mc_normalizer.cpp)
-target_link_libraries(vkd_mc_normalizer PUBLIC vkd_estimate vkd_fast)
+# --- fast estimators: Embree (src/fast/embree_scene.cpp only), no CGAL ------------------------
+vkd_library(src/fast SOURCES
+  embree_scene.cpp surface_sampler.cpp visibility_integrand.cpp sample_table.cpp estimator.cpp mc.cpp
+  mc_stratified.cpp mc_cv.cpp occlusion_cull.cpp estimate_json.cpp float_split.cpp
+  PUBLIC vkd_core TBB::tbb PRIVATE embree)
+
+# --- density estimation: exact visibility; factors exact or Monte Carlo (a Normalizer) -------
+vkd_library(src/estimate SOURCES density_estimate.cpp mc_normalizer.cpp
+  PUBLIC vkd_reference vkd_fast vkd_core)
 
 # --- VTK output: the only code that includes VTK (never together with CGAL) -----------------
-add_library(vkd_vtk STATIC
-  src/io/vtk_domains.cpp
-)
-target_include_directories(vkd_vtk PUBLIC src reference)
-target_link_libraries(vkd_vtk PUBLIC vkd_core PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+vkd_library(src/io SOURCES vtk_domains.cpp
+  PUBLIC vkd_core PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 
-# --- fast estimators: Embree (src/fast/embree_scene.cpp only), no CGAL ------------------------
-add_library(vkd_fast STATIC
-  src/fast/embree_scene.cpp
-  src/fast/surface_sampler.cpp
-  src/fast/visibility_integrand.cpp
-  src/fast/sample_table.cpp
-  src/fast/estimator.cpp
-  src/fast/mc.cpp
-  src/fast/mc_stratified.cpp
-  src/fast/mc_cv.cpp
-  src/fast/occlusion_cull.cpp
-  src/fast/estimate_json.cpp
-  src/fast/float_split.cpp
-)
-target_include_directories(vkd_fast PUBLIC src)
-target_link_libraries(vkd_fast PUBLIC vkd_core TBB::tbb PRIVATE embree)
+# --- vkd check: judging other renderers' factors, golden references --------------------------
+vkd_library(src/check SOURCES result_check.cpp golden_reference.cpp PUBLIC vkd_core)
 
 # --- error against run time report (exact + fast) ------------------------------------------
-add_library(vkd_report STATIC src/report/error_report.cpp)
-target_link_libraries(vkd_report PUBLIC vkd_reference vkd_fast vkd_core)
+vkd_library(src/report SOURCES error_report.cpp PUBLIC vkd_reference vkd_fast vkd_core)
 
 # --- rendering: photon tracing, stages per pixel, reference images (no CGAL header here) -----
 find_package(ZLIB REQUIRED)
-add_library(vkd_render STATIC
-  src/render/render_case.cpp
-  src/render/light_sampler.cpp
-  src/render/photon_tracer.cpp
-  src/render/image_io.cpp
-  src/render/reference_image.cpp
-  src/render/stage_skips.cpp
-  src/render/renderer.cpp
-)
-target_link_libraries(vkd_render PUBLIC vkd_mc_normalizer vkd_estimate vkd_fast vkd_core TBB::tbb PRIVATE ZLIB::ZLIB)
+vkd_library(src/render SOURCES
+  render_case.cpp light_sampler.cpp photon_tracer.cpp image_io.cpp reference_image.cpp stage_skips.cpp
+  renderer.cpp
+  PUBLIC vkd_estimate vkd_fast vkd_core TBB::tbb PRIVATE ZLIB::ZLIB)
 
 # --- stability report on stiff cases (exact + closed-form + fast) ----------------------------
-add_library(vkd_stability STATIC src/stability/stability.cpp)
-target_link_libraries(vkd_stability PUBLIC vkd_reference vkd_fast vkd_core)
+vkd_library(src/stability SOURCES stability.cpp PUBLIC vkd_reference vkd_fast vkd_core)
 
 # --- command-line tool ---------------------------------------------------------------------
 add_executable(vkd
@@ -132,7 +116,8 @@ add_executable(vkd
   tools/vkd/cmd_stability.cpp
 )
 target_include_directories(vkd PRIVATE tools/vkd)
-target_link_libraries(vkd PRIVATE vkd_render vkd_mc_normalizer vkd_estimate vkd_report vkd_stability vkd_reference vkd_vtk vkd_fast vkd_core CLI11::CLI11 TBB::tbb)
+target_link_libraries(vkd PRIVATE vkd_render vkd_estimate vkd_report vkd_stability vkd_check vkd_reference vkd_io vkd_fast vkd_core
+                      CLI11::CLI11 TBB::tbb)
 set_target_properties(vkd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_definitions(vkd PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
@@ -164,7 +149,7 @@ add_executable(vkd_tests
   tests/src/mesh_check_test.cpp
   tests/src/json_lines_test.cpp
 )
-target_link_libraries(vkd_tests PRIVATE vkd_render vkd_estimate vkd_reference vkd_vtk vkd_fast vkd_core Catch2::Catch2WithMain
+target_link_libraries(vkd_tests PRIVATE vkd_render vkd_estimate vkd_check vkd_reference vkd_io vkd_fast vkd_core Catch2::Catch2WithMain
                       VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_compile_definitions(vkd_tests PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                               VKD_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
@@ -221,5 +206,4 @@ set_tests_properties(stiff_cli PROPERTIES TIMEOUT 900)
 # OpenMesh 9's property vectors, instantiated in the mesh reader, trip GCC 12's
 # -Wmaybe-uninitialized inside <bits/new_allocator.h> (a false positive in library code).
 set_source_files_properties(src/vkd/scene_io.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
-vkd_warnings(vkd_core vkd_reference vkd_estimate vkd_mc_normalizer vkd_vtk vkd_fast vkd_report vkd_render
-             vkd_stability vkd vkd_tests vkd_bench)
+vkd_warnings(vkd vkd_tests vkd_bench)  # the libraries get them from vkd_library()

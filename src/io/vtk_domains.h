@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "vkd/exact_domains.h"
+#include "vkd/domain.h"
 #include "vkd/geometry.h"
 #include "vkd/kernel.h"
 #include "vkd/scene.h"
