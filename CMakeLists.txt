@@ -98,7 +98,7 @@ add_library(vkd_report STATIC src/report/error_report.cpp)
 target_link_libraries(vkd_report PUBLIC vkd_reference vkd_fast vkd_core)
 
 # --- rendering: photon tracing, stages per pixel, reference images (no CGAL header here) -----
-find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)   # Debian libpng-dev: the PNG writer (src/render/image_io.cpp)
 add_library(vkd_render STATIC
   src/render/render_case.cpp
   src/render/light_sampler.cpp
@@ -108,7 +108,7 @@ add_library(vkd_render STATIC
   src/render/stage_skips.cpp
   src/render/renderer.cpp
 )
-target_link_libraries(vkd_render PUBLIC vkd_mc_normalizer vkd_estimate vkd_fast vkd_core TBB::tbb PRIVATE ZLIB::ZLIB)
+target_link_libraries(vkd_render PUBLIC vkd_mc_normalizer vkd_estimate vkd_fast vkd_core TBB::tbb PRIVATE PNG::PNG)
 
 # --- stability report on stiff cases (exact + closed-form + fast) ----------------------------
 add_library(vkd_stability STATIC src/stability/stability.cpp)
@@ -151,6 +151,7 @@ add_executable(vkd_tests
   tests/render/render_case_test.cpp
   tests/render/reference_image_test.cpp
   tests/render/corner_estimate_test.cpp
+  tests/render/image_io_test.cpp
   tests/estimate/mc_normalizer_test.cpp
   tests/stiff/stiff_cases_test.cpp
   tests/src/double_double_test.cpp
@@ -158,7 +159,7 @@ add_executable(vkd_tests
   tests/src/json_lines_test.cpp
 )
 target_link_libraries(vkd_tests PRIVATE vkd_render vkd_estimate vkd_reference vkd_vtk vkd_fast vkd_core Catch2::Catch2WithMain
-                      VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+                      VTK::CommonCore VTK::CommonDataModel VTK::IOXML PNG::PNG)
 target_compile_definitions(vkd_tests PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                               VKD_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
 include(Catch)

@@ -1,11 +1,13 @@
 #include "render/image_io.h"
 
-#include <zlib.h>
+#include <png.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <new>
 #include <sstream>
 #include <stdexcept>
 
@@ -43,40 +45,65 @@ Image read_pfm(const std::string& path) {
 }
 
 namespace {
-void put32(std::string& s, unsigned v) {
-  for (int i = 3; i >= 0; --i) s.push_back(char((v >> (8 * i)) & 0xFF));
+
+// libpng reports errors through longjmp; the state the jump crosses is plain C (no destructor runs
+// between setjmp and the jump), and the message is kept for the exception thrown after it.
+struct PngSink {
+  std::string data;
+  char error[200] = "";
+};
+
+void png_append(png_structp png, png_bytep bytes, png_size_t n) {
+  bool ok = true;
+  try {  // no exception crosses libpng's C frames
+    static_cast<PngSink*>(png_get_io_ptr(png))->data.append(reinterpret_cast<const char*>(bytes), n);
+  } catch (const std::bad_alloc&) {
+    ok = false;
+  }
+  if (!ok) png_error(png, "out of memory");
 }
-void chunk(std::string& out, const char* type, const std::string& data) {
-  put32(out, unsigned(data.size()));
-  std::string td = std::string(type, 4) + data;
-  out += td;
-  put32(out, unsigned(crc32(0, reinterpret_cast<const Bytef*>(td.data()), uInt(td.size()))));
+void png_flush(png_structp) {}
+[[noreturn]] void png_fail(png_structp png, png_const_charp msg) {
+  std::snprintf(static_cast<PngSink*>(png_get_error_ptr(png))->error, sizeof(PngSink::error), "%s", msg);
+  png_longjmp(png, 1);
 }
+
+// Returns false on a libpng error (message in sink.error). Rows as given, filter none, zlib level 9
+// and the whole image in one IDAT: the bytes the zlib encoder this replaced wrote.
+bool png_write(PngSink& sink, int w, int h, int channels, const unsigned char* pixels) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, png_fail, nullptr);
+  if (!png) return false;
+  png_infop info = png_create_info_struct(png);
+  if (!info || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, info ? &info : nullptr);
+    return false;
+  }
+  png_set_write_fn(png, &sink, png_append, png_flush);
+  png_set_IHDR(png, info, png_uint_32(w), png_uint_32(h), 8, channels == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
+  png_set_compression_level(png, 9);
+  const std::size_t row = std::size_t(w) * std::size_t(channels);
+  const std::size_t raw = (row + 1) * std::size_t(h);
+  png_set_compression_buffer_size(png, raw + raw / 1000 + 64 < PNG_UINT_31_MAX ? png_size_t(raw + raw / 1000 + 64)
+                                                                                : png_size_t(PNG_UINT_31_MAX));
+  png_write_info(png, info);
+  for (int y = 0; y < h; ++y) png_write_row(png, pixels + std::size_t(y) * row);
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+
 }  // namespace
 
 std::string encode_png(int w, int h, int channels, const std::vector<unsigned char>& pixels) {
-  std::string raw;
-  const std::size_t row = std::size_t(w) * std::size_t(channels);
-  for (int y = 0; y < h; ++y) {
-    raw.push_back('\0');  // filter: none
-    raw.append(reinterpret_cast<const char*>(pixels.data()) + std::size_t(y) * row, row);
-  }
-  uLongf len = compressBound(uLong(raw.size()));
-  std::string z(len, '\0');
-  if (compress2(reinterpret_cast<Bytef*>(&z[0]), &len, reinterpret_cast<const Bytef*>(raw.data()), uLong(raw.size()), 9) != Z_OK)
-    throw std::runtime_error("zlib: compression failed");
-  z.resize(len);
-  std::string out = "\x89PNG\r\n\x1a\n";
-  std::string ihdr;
-  put32(ihdr, unsigned(w));
-  put32(ihdr, unsigned(h));
-  ihdr += char(8);
-  ihdr += char(channels == 3 ? 2 : 0);
-  ihdr += std::string(3, '\0');
-  chunk(out, "IHDR", ihdr);
-  chunk(out, "IDAT", z);
-  chunk(out, "IEND", "");
-  return out;
+  if (w < 1 || h < 1 || (channels != 1 && channels != 3) ||
+      pixels.size() != std::size_t(w) * std::size_t(h) * std::size_t(channels))
+    throw std::invalid_argument("encode_png: " + std::to_string(w) + "x" + std::to_string(h) + "x" +
+                                std::to_string(channels) + " image with " + std::to_string(pixels.size()) + " bytes");
+  PngSink sink;
+  if (!png_write(sink, w, h, channels, pixels.data())) throw std::runtime_error(std::string("libpng: ") + sink.error);
+  return std::move(sink.data);
 }
 
 void write_png_tonemapped(const std::string& path, const Image& img, double exposure) {

@@ -1,5 +1,5 @@
 // image_io.h: monochrome HDR images and their files: PFM (float, lossless), an 8-bit tonemapped PNG
-// and a false-colour signed-difference PNG on a fixed scale. PNG is encoded here with zlib.
+// and a false-colour signed-difference PNG on a fixed scale. PNG through libpng.
 // Every file is written atomically (write_file_atomic).
 #pragma once
 #include <string>
@@ -25,7 +25,7 @@ Image read_pfm(const std::string& path);
 void write_png_tonemapped(const std::string& path, const Image& img, double exposure);
 /// Difference (img - ref) / scale clamped to [-1, 1] in a blue-white-red map (red: too bright).
 void write_png_difference(const std::string& path, const Image& img, const Image& ref, double scale);
-/// An 8-bit PNG from rows of pixels (channels 1 or 3).
+/// An 8-bit PNG (libpng) from rows of pixels, top row first (channels 1: grey, 3: RGB).
 std::string encode_png(int w, int h, int channels, const std::vector<unsigned char>& pixels);
 
 }  // namespace vkd::render
