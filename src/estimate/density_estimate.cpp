@@ -2,6 +2,7 @@
 
 #include <gmpxx.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -29,13 +30,11 @@ std::vector<Stage> parse_stages(const std::string& list) {
   return out;
 }
 
-CoplanarAncestors parse_coplanar_ancestors(const std::string& name) {
-  if (name == "see") return CoplanarAncestors::See;
-  if (name == "blind") return CoplanarAncestors::Blind;
-  throw InputError("unknown --coplanar-ancestors '" + name + "' (see, blind)");
+const char* coplanar_ancestors_name(CoplanarAncestors c) {
+  for (const auto& [name, v] : kCoplanarAncestorsNames)
+    if (v == c) return name;
+  return "?";
 }
-
-const char* coplanar_ancestors_name(CoplanarAncestors c) { return c == CoplanarAncestors::See ? "see" : "blind"; }
 
 Factors ExactNormalizer::factors(const KernelBox& k, const Vec3& x, std::size_t tri, const std::optional<Vec3>& y,
                                  bool need_observer, const std::vector<Vec3>& ancestors) const {
@@ -73,11 +72,10 @@ PointEstimate DensityEstimator::estimate(const Vec3& x, std::size_t tri, const s
   auto t0 = std::chrono::steady_clock::now();
   PointEstimate pe;
   pe.triangle = tri;
-  bool want[5] = {false, false, false, false, false};
-  for (Stage s : stages) want[int(s)] = true;
-  const bool need_y = want[1] || want[2] || want[3] || want[4];
+  auto any = [&](bool (*need)(Stage)) { return std::any_of(stages.begin(), stages.end(), need); };
+  const bool need_y = any(needs_observer), need_observer_factor = any(needs_observer_factor),
+             need_va = any(needs_ancestor_visibility), need_ancestor_factors = any(needs_ancestor_factors);
   if (need_y && !y_) throw InputError("stages other than none need an observer (\"observer\": [x, y, z])");
-  const bool need_observer_factor = want[2] || want[3] || want[4];
 
   // Photons in the closed box, decided exactly: |p - x| <= h on every axis.
   Vec3 lo, hi;
@@ -113,16 +111,17 @@ PointEstimate DensityEstimator::estimate(const Vec3& x, std::size_t tri, const s
   for (auto& u : used) {
     const Photon& p = map_.photons()[u.i];
     if (need_y) u.vo = ref_.visible(*y_, p.p, {p.tri});
-    if ((want[3] || want[4]) && u.vo) {
+    if (need_va && u.vo) {
       u.va = !(coplanar_ == CoplanarAncestors::Blind && ancestor_in_plane(p, pe.triangle)) &&
              ref_.visible(p.ancestor, x, {pe.triangle});
-      if (u.va && want[4] && !ancestor_index.count(p.ancestor)) {
+      if (u.va && need_ancestor_factors && !ancestor_index.count(p.ancestor)) {
         ancestor_index[p.ancestor] = ancestors.size();
         ancestors.push_back(p.ancestor);
       }
     }
   }
-  Factors f = norm_.factors(k_, x, pe.triangle, y_, need_observer_factor, want[4] ? ancestors : std::vector<Vec3>{});
+  Factors f = norm_.factors(k_, x, pe.triangle, y_, need_observer_factor,
+                            need_ancestor_factors ? ancestors : std::vector<Vec3>{});
   pe.F_t = f.tangent;
   pe.F_observer = f.observer;
 

@@ -13,6 +13,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "estimate/normalizer.h"
@@ -26,6 +27,12 @@ enum class Stage { None = 0, VO, VONO, VONOVA, VONOVANA };
 constexpr std::array<const char*, 5> kStageNames = {"none", "VO", "VONO", "VONOVA", "VONOVANA"};
 /// Parses "none,VO,..." (throws InputError on an unknown name).
 std::vector<Stage> parse_stages(const std::string& list);
+/// What a stage needs: the observer y (every stage but none), the observer factor F(D(y, x)) (VONO
+/// and after), the ancestor-side visibility (VONOVA, VONOVANA), a factor per ancestor (VONOVANA).
+constexpr bool needs_observer(Stage s) { return s != Stage::None; }
+constexpr bool needs_observer_factor(Stage s) { return s == Stage::VONO || s == Stage::VONOVA || s == Stage::VONOVANA; }
+constexpr bool needs_ancestor_visibility(Stage s) { return s == Stage::VONOVA || s == Stage::VONOVANA; }
+constexpr bool needs_ancestor_factors(Stage s) { return s == Stage::VONOVANA; }
 
 struct StageEstimate {
   double E = 0;         ///< irradiance estimate, W per unit area
@@ -40,6 +47,9 @@ struct PointEstimate {
   double F_t = 0, F_observer = 0;
   std::vector<std::optional<StageEstimate>> stages;  ///< indexed by Stage; empty where not asked
   double time_s = 0;
+  bool has(Stage s) const { return std::size_t(s) < stages.size() && stages[std::size_t(s)]; }
+  /// The estimate of a stage that was asked (std::bad_optional_access otherwise).
+  const StageEstimate& at(Stage s) const { return stages.at(std::size_t(s)).value(); }
 };
 
 /// How the ancestor-side validation (VONOVA, VONOVANA) treats an ancestor a lying exactly in the
@@ -54,8 +64,9 @@ enum class CoplanarAncestors {
   Blind,  ///< an ancestor in x's plane does not see x
 };
 
-/// "see" or "blind" (the CLI's --coplanar-ancestors); InputError otherwise.
-CoplanarAncestors parse_coplanar_ancestors(const std::string& name);
+/// The names, as vkd's outputs write them ("coplanar_ancestors" in JSON).
+constexpr std::array<std::pair<const char*, CoplanarAncestors>, 2> kCoplanarAncestorsNames = {
+    {{"see", CoplanarAncestors::See}, {"blind", CoplanarAncestors::Blind}}};
 const char* coplanar_ancestors_name(CoplanarAncestors c);
 
 class DensityEstimator {

@@ -1,6 +1,8 @@
 #include "estimate/mc_normalizer.h"
 
 #include <cstring>
+#include <stdexcept>
+#include <string>
 
 #include "estimate/density_estimate.h"  // ExactNormalizer
 #include "fast/counter_rng.h"
@@ -8,21 +10,27 @@
 
 namespace vkd {
 
-McNormalizer::McNormalizer(const ExactReference& ref, const std::string& method, int samples, std::uint64_t seed)
-    : ref_(ref), name_(method), est_(fast::make_estimator(method)) {
-  if (!est_ || method == "mc-stratified") throw InputError("unknown normalization '" + method + "' (exact, mc, mc-cv)");
-  if (samples < 1) throw InputError("--samples must be >= 1");
-  rays_ = std::make_unique<fast::EmbreeScene>(ref.scene().triangles);
+McNormalizer::McNormalizer(const ExactReference& ref, Normalization method, int samples, std::uint64_t seed,
+                           const fast::EmbreeScene* rays)
+    : ref_(ref), method_(method) {
+  if (method == Normalization::Exact) throw std::invalid_argument("McNormalizer: exact is not a Monte Carlo normalization");
+  if (samples < 1)
+    throw InputError("Monte Carlo normalization needs at least 1 sample per factor (" + std::to_string(samples) + " asked)");
+  if (rays && rays->size() != ref.scene().triangles.size())
+    throw std::invalid_argument("McNormalizer: the shared Embree scene is not the reference's scene");
+  est_ = fast::make_estimator(normalization_name(method));
+  if (!rays) own_rays_ = std::make_unique<fast::EmbreeScene>(ref.scene().triangles);
+  rays_ = rays ? rays : own_rays_.get();
   set_.samples = samples;
   set_.seed = seed;
 }
 
 McNormalizer::~McNormalizer() = default;
 
-std::unique_ptr<Normalizer> make_normalizer(const ExactReference& ref, const std::string& name, int samples,
-                                            std::uint64_t seed) {
-  if (name == "exact") return std::make_unique<ExactNormalizer>(ref);
-  return std::make_unique<McNormalizer>(ref, name, samples, seed);  // throws for an unknown name
+std::unique_ptr<Normalizer> make_normalizer(const ExactReference& ref, Normalization n, int samples,
+                                            std::uint64_t seed, const fast::EmbreeScene* rays) {
+  if (n == Normalization::Exact) return std::make_unique<ExactNormalizer>(ref);
+  return std::make_unique<McNormalizer>(ref, n, samples, seed, rays);
 }
 
 Factors McNormalizer::factors(const KernelBox& k, const Vec3& x, std::size_t tri, const std::optional<Vec3>& y,

@@ -14,25 +14,29 @@ namespace vkd {
 
 class McNormalizer : public Normalizer {
  public:
-  /// `method`: a name of fast::make_estimator (throws InputError otherwise).
-  McNormalizer(const ExactReference& ref, const std::string& method, int samples, std::uint64_t seed);
+  /// `method`: Mc or McCv (std::invalid_argument for Exact); `samples` >= 1 per factor (InputError
+  /// otherwise). `rays`: an Embree scene of ref's triangles to share (a renderer's); null: the
+  /// normalizer builds its own.
+  McNormalizer(const ExactReference& ref, Normalization method, int samples, std::uint64_t seed,
+               const fast::EmbreeScene* rays = nullptr);
   ~McNormalizer() override;
   Factors factors(const KernelBox& k, const Vec3& x, std::size_t tri, const std::optional<Vec3>& y,
                   bool need_observer, const std::vector<Vec3>& ancestors) const override;
-  const char* name() const override { return name_.c_str(); }
+  const char* name() const override { return normalization_name(method_); }
 
  private:
   const ExactReference& ref_;
-  std::string name_;
+  Normalization method_;
   std::unique_ptr<fast::Estimator> est_;
-  std::unique_ptr<fast::EmbreeScene> rays_;
+  std::unique_ptr<fast::EmbreeScene> own_rays_;  ///< when no scene is shared
+  const fast::EmbreeScene* rays_ = nullptr;
   fast::EstimatorSettings set_;
 };
 
-/// The normalizer named `name`: "exact" (ExactNormalizer, the reference) or a Monte Carlo one
-/// ("mc", "mc-cv": McNormalizer with `samples` per factor and `seed`); InputError otherwise. The
-/// one place where vkd estimate and vkd render choose their factors.
-std::unique_ptr<Normalizer> make_normalizer(const ExactReference& ref, const std::string& name, int samples,
-                                            std::uint64_t seed);
+/// The normalizer `n`: Exact (ExactNormalizer, the reference) or a Monte Carlo one (Mc, McCv:
+/// McNormalizer with `samples` per factor, `seed`, and the Embree scene `rays` when one is shared).
+/// The one place where vkd estimate and vkd render choose their factors.
+std::unique_ptr<Normalizer> make_normalizer(const ExactReference& ref, Normalization n, int samples,
+                                            std::uint64_t seed, const fast::EmbreeScene* rays = nullptr);
 
 }  // namespace vkd

@@ -1,12 +1,26 @@
 // normalizer.h: where density estimation gets its normalization factors from.
 #pragma once
+#include <array>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "vkd/geometry.h"
 #include "vkd/kernel.h"
 
 namespace vkd {
+
+/// Where the factors come from: the exact reference (ExactNormalizer) or a Monte Carlo estimator
+/// of src/fast/ (McNormalizer: mc, or mc-cv with the exact tangent factor as control variate).
+enum class Normalization { Exact, Mc, McCv };
+/// The names, as vkd's outputs write them ("normalize" in JSON).
+constexpr std::array<std::pair<const char*, Normalization>, 3> kNormalizationNames = {
+    {{"exact", Normalization::Exact}, {"mc", Normalization::Mc}, {"mc-cv", Normalization::McCv}}};
+constexpr const char* normalization_name(Normalization n) {
+  for (const auto& [name, v] : kNormalizationNames)
+    if (v == n) return name;
+  return "?";
+}
 
 /// Factors for one estimation point x (box B(x) of half-widths h), with standard errors (zero for
 /// exact normalizers). Units: area (scene units squared).

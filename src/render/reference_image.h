@@ -3,7 +3,9 @@
 // visibility, or a path tracer (Embree) with next-event estimation: one-sample estimates of
 // E(x) = D(x) + rho(z1) E(z1), z1 cosine-sampled from x, Russian roulette q = min(rho, 0.9).
 #pragma once
+#include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "fast/embree_scene.h"
@@ -16,6 +18,8 @@ namespace vkd::render {
 /// Which light a comparison covers: all of it, only straight from the lights (photons of depth 0),
 /// or only light reflected at least once (photons of depth >= 1).
 enum class LightMode { All, Direct, Indirect };
+constexpr std::array<std::pair<const char*, LightMode>, 3> kLightModeNames = {
+    {{"all", LightMode::All}, {"direct", LightMode::Direct}, {"indirect", LightMode::Indirect}}};
 
 /// A surface point seen by a camera pixel: x on triangle tri, unit normal n facing the camera.
 struct SurfacePoint {

@@ -42,9 +42,19 @@ void box_of(const Vec3& x, const KernelBox& k, Vec3& lo, Vec3& hi) {
 
 }  // namespace
 
+const char* reference_kind_name(ReferenceKind k) {
+  for (const auto& [name, v] : kReferenceKindNames)
+    if (v == k) return name;
+  return "?";
+}
+
+bool analytic_reference_applies(const RenderCase& rc, LightMode light) {
+  return light == LightMode::Direct && rc.areas.empty();
+}
+
 RenderResult render(const Case& c, const RenderCase& rc, const RenderSettings& s) {
-  if (s.photons < 1) throw InputError("--photons must be >= 1");
-  if (s.iterations < 1) throw InputError("--iterations must be >= 1");
+  if (s.photons < 1) throw InputError("a render needs at least 1 photon path per pass (" + std::to_string(s.photons) + " asked)");
+  if (s.iterations < 1) throw InputError("a render needs at least 1 pass (" + std::to_string(s.iterations) + " asked)");
   const auto& tris = c.scene.triangles;
   const Camera& cam = rc.camera;
   const Vec3 y = cam.position;
@@ -78,19 +88,18 @@ RenderResult render(const Case& c, const RenderCase& rc, const RenderSettings& s
 
   // Reference.
   const LightSampler lights(tris, rc);
-  std::string kind = s.reference;
-  if (kind == "auto") kind = (s.light == LightMode::Direct && rc.areas.empty()) ? "analytic" : "path";
-  if (kind == "analytic" && (s.light != LightMode::Direct || !rc.areas.empty()))
-    throw InputError("--reference analytic needs point lights only and --light direct");
-  if (kind != "analytic" && kind != "path" && kind != "none") throw InputError("unknown reference '" + kind + "' (auto, analytic, path, none)");
+  ReferenceKind kind = s.reference;
+  if (kind == ReferenceKind::Auto) kind = analytic_reference_applies(rc, s.light) ? ReferenceKind::Analytic : ReferenceKind::Path;
+  if (kind == ReferenceKind::Analytic && !analytic_reference_applies(rc, s.light))
+    throw InputError("the analytic reference needs point lights only and direct light only");
   res.reference_kind = kind;
   res.reference = Image(cam.width, cam.height);
   auto t0 = Clock::now();
-  if (kind != "none")
+  if (kind != ReferenceKind::None)
     for_pixels(npix, [&](long i) {
       const SurfacePoint& p = sp[std::size_t(i)];
       if (!p.hit) return;
-      const double E = kind == "analytic" ? analytic_direct_irradiance(ref, rc, p)
+      const double E = kind == ReferenceKind::Analytic ? analytic_direct_irradiance(ref, rc, p)
                                           : path_traced_irradiance(tris, rays, rc, lights, p, s.light,
                                                                    s.reference_samples, s.seed, std::uint64_t(i));
       res.reference.v[std::size_t(i)] = rc.albedo[p.tri] / M_PI * E;
@@ -155,10 +164,10 @@ RenderResult render(const Case& c, const RenderCase& rc, const RenderSettings& s
           ++sk_empty;
         } else if (s.auto_skip && si.stage == Stage::VO && view_free[std::size_t(i)]) {
           ++sk_view;
-          E = est.estimate(p.x, p.tri, {Stage::None}).stages[0]->E;
+          E = est.estimate(p.x, p.tri, {Stage::None}).at(Stage::None).E;
         } else {
           const DensityEstimator& e = (s.auto_skip && si.stage == Stage::VONOVANA) ? est_reuse : est;
-          E = e.estimate(p.x, p.tri, {si.stage}).stages[std::size_t(si.stage)]->E;
+          E = e.estimate(p.x, p.tri, {si.stage}).at(si.stage).E;
         }
         si.image.v[std::size_t(i)] += rc.albedo[p.tri] / M_PI * E / s.iterations;
       });
@@ -172,7 +181,7 @@ RenderResult render(const Case& c, const RenderCase& rc, const RenderSettings& s
     }
   }
   // Errors against the reference.
-  if (kind != "none")
+  if (kind != ReferenceKind::None)
     for (StageImage& si : res.stages) {
       double se = 0, sb = 0, sem = 0, sbm = 0;
       for (long i = 0; i < npix; ++i) {
@@ -200,13 +209,13 @@ void write_render_outputs(const std::string& dir, const RenderResult& r) {
   }
   // Exposure: the 95th percentile of the reference (else of the first stage) maps to white.
   std::vector<double> vals;
-  const Image& base = r.reference_kind != "none" || r.stages.empty() ? r.reference : r.stages[0].image;
+  const Image& base = r.reference_kind != ReferenceKind::None || r.stages.empty() ? r.reference : r.stages[0].image;
   for (std::size_t i = 0; i < base.v.size(); ++i)
     if (r.hit[i]) vals.push_back(base.v[i]);
   std::sort(vals.begin(), vals.end());
   const double p95 = vals.empty() ? 0 : vals[std::size_t(0.95 * double(vals.size() - 1))];
   const double exposure = p95 > 0 ? 1 / p95 : 1, scale = 0.5 * mean;
-  if (r.reference_kind != "none") {
+  if (r.reference_kind != ReferenceKind::None) {
     write_pfm(dir + "/reference.pfm", r.reference);
     write_png_tonemapped(dir + "/reference.png", r.reference, exposure);
   }
@@ -221,9 +230,9 @@ void write_render_outputs(const std::string& dir, const RenderResult& r) {
     const std::string name = kStageNames[std::size_t(s.stage)];
     write_pfm(dir + "/" + name + ".pfm", s.image);
     write_png_tonemapped(dir + "/" + name + ".png", s.image, exposure);
-    if (r.reference_kind != "none") write_png_difference(dir + "/" + name + "-diff.png", s.image, r.reference, scale);
+    if (r.reference_kind != ReferenceKind::None) write_png_difference(dir + "/" + name + "-diff.png", s.image, r.reference, scale);
     csv << name << ",";
-    if (r.reference_kind != "none")
+    if (r.reference_kind != ReferenceKind::None)
       csv << s.rmse << "," << s.bias << "," << s.rmse_mask << "," << s.bias_mask;
     else
       csv << ",,,";

@@ -6,28 +6,41 @@
 // image is the mean of the passes. Each stage is computed in its own pass over the pixels, so its
 // time is its own cost.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "estimate/density_estimate.h"
+#include "estimate/normalizer.h"
 #include "render/image_io.h"
 #include "render/reference_image.h"
 #include "render/render_case.h"
 
 namespace vkd::render {
 
+/// The image the stages are compared with: Analytic (the closed form: point lights, direct light),
+/// Path (the path tracer), None; Auto picks Analytic where it applies, else Path.
+enum class ReferenceKind { Auto, Analytic, Path, None };
+constexpr std::array<std::pair<const char*, ReferenceKind>, 4> kReferenceKindNames = {
+    {{"auto", ReferenceKind::Auto}, {"analytic", ReferenceKind::Analytic}, {"path", ReferenceKind::Path},
+     {"none", ReferenceKind::None}}};
+const char* reference_kind_name(ReferenceKind k);
+/// The analytic reference applies: point lights only and direct light only.
+bool analytic_reference_applies(const RenderCase& rc, LightMode light);
+
 struct RenderSettings {
   std::vector<Stage> stages{Stage::None, Stage::VO, Stage::VONO, Stage::VONOVA, Stage::VONOVANA};
-  bool auto_skip = false;          ///< --stages auto: the provable skips of stage_skips.h
-  std::string normalize = "mc-cv"; ///< exact | mc | mc-cv
-  int mc_samples = 512;
-  long photons = 20000;            ///< light paths per pass
-  int iterations = 1;
+  bool auto_skip = false;          ///< every stage with the provable skips of stage_skips.h
+  Normalization normalize = Normalization::McCv;
+  int mc_samples = 512;            ///< per factor (Mc, McCv); >= 1
+  long photons = 20000;            ///< light paths per pass; >= 1
+  int iterations = 1;              ///< progressive passes; >= 1
   double alpha = 2.0 / 3.0;
   std::uint64_t seed = 0;
   LightMode light = LightMode::All;
-  std::string reference = "auto";  ///< auto | analytic | path | none
+  ReferenceKind reference = ReferenceKind::Auto;  ///< Analytic needs analytic_reference_applies
   int reference_samples = 256;
   /// Ancestors in the plane of x's triangle: blind (they send no light to x) by default here;
   /// `see` is the literal point-to-point contract (`vkd estimate`'s default), biased at corners.
@@ -44,7 +57,7 @@ struct StageImage {
 
 struct RenderResult {
   Image reference;
-  std::string reference_kind;  ///< "analytic", "path" or "none"
+  ReferenceKind reference_kind = ReferenceKind::None;  ///< Analytic, Path or None (never Auto)
   double reference_time_s = 0, trace_time_s = 0;
   std::vector<StageImage> stages;
   std::vector<char> hit, mask;  ///< per pixel: the ray hit a surface; B(x) is near another surface
@@ -54,6 +67,8 @@ struct RenderResult {
   std::vector<double> h_per_pass;  ///< box half-width scale per pass (h / h_1)
 };
 
+/// Throws InputError for settings out of range (photons, iterations or samples below 1, an
+/// analytic reference where it does not apply).
 RenderResult render(const Case& c, const RenderCase& rc, const RenderSettings& s);
 
 /// Writes reference.{pfm,png}, STAGE.{pfm,png}, STAGE-diff.png and stages.csv into `dir` (created),

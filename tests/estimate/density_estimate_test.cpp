@@ -153,8 +153,8 @@ TEST_CASE("estimate: an ancestor in x's plane, seen (contract) and blind, by han
       REQUIRE(pe.stages[4]->distinct_ancestors == 1);
     }
   }
-  REQUIRE(parse_coplanar_ancestors("blind") == CoplanarAncestors::Blind);
-  REQUIRE_THROWS_AS(parse_coplanar_ancestors("maybe"), InputError);
+  REQUIRE(std::string(coplanar_ancestors_name(CoplanarAncestors::Blind)) == "blind");
+  REQUIRE(std::string(coplanar_ancestors_name(CoplanarAncestors::See)) == "see");
 }
 
 TEST_CASE("estimate: blind also covers an ancestor a hair off x's plane on a coplanar triangle", "[estimate][coplanar]") {

@@ -6,9 +6,12 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "../test_util.h"
 #include "estimate/density_estimate.h"
+#include "fast/embree_scene.h"
 
 using namespace vkd;
 using vkd::test::rect_z;
@@ -18,7 +21,7 @@ TEST_CASE("mc-cv normalization is exact without occluders", "[estimate][mc]") {
   s.triangles = rect_z(-4, 4, -4, 4, 0);
   ExactReference ref(s);
   ExactNormalizer exact(ref);
-  McNormalizer cv(ref, "mc-cv", 256, 1);
+  McNormalizer cv(ref, Normalization::McCv, 256, 1);
   const KernelBox k{{0.5, 0.5, 0.5}};
   const Vec3 x{0.1, -0.2, 0}, y{0.3, 0.4, 2};
   const std::vector<Vec3> anc = {{1, 1, 1}, {-2, 0, 3}};
@@ -31,7 +34,33 @@ TEST_CASE("mc-cv normalization is exact without occluders", "[estimate][mc]") {
     CHECK(m.ancestors[j] == Approx(e.ancestors[j]).epsilon(1e-12));
     CHECK(m.ancestors_stderr[j] == 0);
   }
-  CHECK_THROWS_AS(McNormalizer(ref, "exact", 16, 0), InputError);
+  CHECK_THROWS_AS(McNormalizer(ref, Normalization::Exact, 16, 0), std::invalid_argument);
+  CHECK_THROWS_AS(McNormalizer(ref, Normalization::Mc, 0, 0), InputError);
+  CHECK(std::string(make_normalizer(ref, Normalization::Exact, 0, 0)->name()) == "exact");
+  CHECK(std::string(make_normalizer(ref, Normalization::Mc, 4, 0)->name()) == "mc");
+  CHECK(std::string(make_normalizer(ref, Normalization::McCv, 4, 0)->name()) == "mc-cv");
+}
+
+TEST_CASE("McNormalizer: a shared Embree scene gives the factors of its own scene", "[estimate][mc]") {
+  Scene s;
+  s.triangles = rect_z(-4, 4, -4, 4, 0);
+  auto sq = rect_z(-0.3, -0.1, -0.2, 0.2, 0.6);
+  s.triangles.insert(s.triangles.end(), sq.begin(), sq.end());
+  ExactReference ref(s);
+  const fast::EmbreeScene rays(s.triangles);
+  const KernelBox k{{0.5, 0.5, 0.5}};
+  const Vec3 x{-0.2, 0.0, 0}, y{-1.5, 0.2, 1.2};
+  const std::vector<Vec3> anc = {{1, 1, 1}, {-0.2, 0, 3}};
+  for (Normalization n : {Normalization::Mc, Normalization::McCv}) {
+    McNormalizer own(ref, n, 64, 5), shared(ref, n, 64, 5, &rays);
+    Factors a = own.factors(k, x, 0, y, true, anc), b = shared.factors(k, x, 0, y, true, anc);
+    CHECK(a.observer == b.observer);
+    CHECK(a.observer_stderr == b.observer_stderr);
+    CHECK(a.ancestors == b.ancestors);
+    CHECK(a.ancestors_stderr == b.ancestors_stderr);
+  }
+  const fast::EmbreeScene other(rect_z(-4, 4, -4, 4, 0));
+  CHECK_THROWS_AS(McNormalizer(ref, Normalization::Mc, 64, 5, &other), std::invalid_argument);
 }
 
 TEST_CASE("Monte Carlo normalization: E within its propagated stderr of the exact estimate", "[estimate][mc][statistics]") {
@@ -54,7 +83,7 @@ TEST_CASE("Monte Carlo normalization: E within its propagated stderr of the exac
   const KernelBox k{{0.5, 0.5, 0.5}};
   const Vec3 y{-1.5, 0.2, 1.2};
   ExactNormalizer exact(ref);
-  for (const char* method : {"mc", "mc-cv"}) {
+  for (Normalization method : {Normalization::Mc, Normalization::McCv}) {
     McNormalizer mc(ref, method, 512, 11);
     DensityEstimator de(ref, exact, k, y, map), dm(ref, mc, k, y, map);
     const std::vector<Stage> st = {Stage::VONO, Stage::VONOVA, Stage::VONOVANA};
@@ -63,7 +92,7 @@ TEST_CASE("Monte Carlo normalization: E within its propagated stderr of the exac
       PointEstimate a = de.estimate(x, st), b = dm.estimate(x, st);
       for (Stage t : st) {
         const StageEstimate &ea = *a.stages[std::size_t(t)], &eb = *b.stages[std::size_t(t)];
-        INFO(method << " stage " << kStageNames[std::size_t(t)] << " exact " << ea.E << " mc " << eb.E << " se " << eb.E_stderr);
+        INFO(normalization_name(method) << " stage " << kStageNames[std::size_t(t)] << " exact " << ea.E << " mc " << eb.E << " se " << eb.E_stderr);
         CHECK(ea.E_stderr == 0);
         if (eb.E_stderr == 0) {
           CHECK(eb.E == Approx(ea.E).epsilon(1e-9));

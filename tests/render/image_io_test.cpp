@@ -84,7 +84,7 @@ TEST_CASE("render PNGs decode (libpng) to the tonemapping of their PFMs", "[rend
   RenderCase rc = load_render_case(c);
   rc.camera.width = 12, rc.camera.height = 9;
   RenderSettings s;
-  s.normalize = "exact";
+  s.normalize = Normalization::Exact;
   s.photons = 3000;
   s.reference_samples = 8;
   s.stages = {Stage::None, Stage::VONOVANA};

@@ -1,6 +1,7 @@
 // vkd estimate CASE.json --photons FILE: the reference density estimate at each query, per stage.
 #include <memory>
 
+#include "choice.h"
 #include "command.h"
 #include "estimate/density_estimate.h"
 #include "estimate/mc_normalizer.h"
@@ -24,13 +25,15 @@ struct EstimateOptions {
 };
 
 int run_estimate(const EstimateOptions& o) {
-  const CoplanarAncestors coplanar = parse_coplanar_ancestors(o.coplanar);
+  const CoplanarAncestors coplanar = parse_choice("--coplanar-ancestors", o.coplanar, kCoplanarAncestorsNames);
+  const Normalization normalize = parse_choice("--normalize", o.normalize, kNormalizationNames);
+  if (normalize != Normalization::Exact && o.samples < 1) throw InputError("--samples must be >= 1");
   Case c = load_case(o.case_path);
   print_warnings(c);
   std::vector<Stage> stages = parse_stages(o.stages);
   PhotonMap map(load_photons(o.photons_path, c.scene.triangles.size()));
   ExactReference ref(c.scene);
-  std::unique_ptr<Normalizer> norm = make_normalizer(ref, o.normalize, o.samples, o.seed);
+  std::unique_ptr<Normalizer> norm = make_normalizer(ref, normalize, o.samples, o.seed);
   DensityEstimator est(ref, *norm, c.kernel, c.observer, map, coplanar);
   ojson j;
   j["method"] = "estimate";
@@ -58,13 +61,13 @@ int run_estimate(const EstimateOptions& o) {
     ojson jq;
     jq["triangle"] = pe.triangle;
     jq["F_t"] = number17(pe.F_t);
-    if (pe.stages[2] || pe.stages[3] || pe.stages[4]) jq["F_observer"] = number17(pe.F_observer);
+    if (pe.has(Stage::VONO) || pe.has(Stage::VONOVA) || pe.has(Stage::VONOVANA)) jq["F_observer"] = number17(pe.F_observer);
     ojson js = ojson::object();
     for (Stage s : stages) {
-      const StageEstimate& st = *pe.stages[std::size_t(s)];
+      const StageEstimate& st = pe.at(s);
       ojson e;
       e["E"] = number17(st.E);
-      if (o.normalize != "exact") e["E_stderr"] = number17(st.E_stderr);
+      if (normalize != Normalization::Exact) e["E_stderr"] = number17(st.E_stderr);
       e["photons_used"] = st.photons_used;
       if (s == Stage::None || s == Stage::VO) e["F_t"] = number17(st.factor);
       if (s == Stage::VONO || s == Stage::VONOVA) e["F_observer"] = number17(st.factor);

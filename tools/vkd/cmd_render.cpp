@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "choice.h"
 #include "command.h"
 #include "render/renderer.h"
 #include "vkd/error.h"
@@ -40,23 +41,23 @@ int run_render(const RenderOptions& o) {
   render::RenderSettings s;
   if (o.stages == "auto") s.auto_skip = true;
   else s.stages = parse_stages(o.stages);
-  if (o.normalize != "exact" && o.normalize != "mc" && o.normalize != "mc-cv")
-    throw InputError("unknown normalization '" + o.normalize + "' (exact, mc, mc-cv)");
-  s.normalize = o.normalize;
+  s.normalize = parse_choice("--normalize", o.normalize, kNormalizationNames);
   s.mc_samples = o.samples;
   s.photons = o.photons;
   s.iterations = o.iterations;
   s.seed = o.seed;
-  s.reference = o.reference;
+  s.reference = parse_choice("--reference", o.reference, render::kReferenceKindNames);
   s.reference_samples = o.reference_samples;
-  s.coplanar = parse_coplanar_ancestors(o.coplanar);
-  if (o.light == "all") s.light = render::LightMode::All;
-  else if (o.light == "direct") s.light = render::LightMode::Direct;
-  else if (o.light == "indirect") s.light = render::LightMode::Indirect;
-  else throw InputError("unknown --light '" + o.light + "' (all, direct, indirect)");
+  s.coplanar = parse_choice("--coplanar-ancestors", o.coplanar, kCoplanarAncestorsNames);
+  s.light = parse_choice("--light", o.light, render::kLightModeNames);
+  if (s.photons < 1) throw InputError("--photons must be >= 1");
+  if (s.iterations < 1) throw InputError("--iterations must be >= 1");
+  if (s.normalize != Normalization::Exact && s.mc_samples < 1) throw InputError("--samples must be >= 1");
+  if (s.reference == render::ReferenceKind::Analytic && !render::analytic_reference_applies(rc, s.light))
+    throw InputError("--reference analytic needs point lights only and --light direct");
   render::RenderResult r = render::render(c, rc, s);
   render::write_render_outputs(o.out, r);
-  std::cerr << "vkd render: " << r.photons_stored << " photons stored, reference (" << r.reference_kind << ") "
+  std::cerr << "vkd render: " << r.photons_stored << " photons stored, reference (" << render::reference_kind_name(r.reference_kind) << ") "
             << r.reference_time_s << " s, tracing " << r.trace_time_s << " s; " << o.out << "/stages.csv\n";
   return 0;
 }
