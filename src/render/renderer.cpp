@@ -107,7 +107,7 @@ RenderResult render(const Case& c, const RenderCase& rc, const RenderSettings& s
   res.reference_time_s = since(t0);
 
   // Normalizer.
-  std::unique_ptr<Normalizer> norm = make_normalizer(ref, s.normalize, s.mc_samples, s.seed);
+  std::unique_ptr<Normalizer> norm = make_normalizer(ref, s.normalize, s.mc_samples, s.seed, &rays);  // one Embree scene
   ReuseNormalizer reuse(*norm, tris);
 
   for (Stage st : s.stages) {
