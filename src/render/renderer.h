@@ -4,10 +4,12 @@
 // Progressive photon mapping (Knaus and Zwicker 2011): K passes of N fresh photons each, the box
 // half-widths of pass i+1 are those of pass i times sqrt((i + alpha) / (i + 1)) (i from 1), and the
 // image is the mean of the passes. Each stage is computed in its own pass over the pixels, so its
-// time is its own cost.
+// time is its own cost. One Embree scene serves the camera rays, the photons, the path-traced
+// reference and the Monte Carlo factors.
 #pragma once
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -67,9 +69,12 @@ struct RenderResult {
   std::vector<double> h_per_pass;  ///< box half-width scale per pass (h / h_1)
 };
 
-/// Throws InputError for settings out of range (photons, iterations or samples below 1, an
-/// analytic reference where it does not apply).
-RenderResult render(const Case& c, const RenderCase& rc, const RenderSettings& s);
+/// The steps: primary hits and the mask, the reference, then per pass its photons and each stage
+/// over the pixels, then the errors against the reference. `progress(done, total)` (when set) after
+/// each of those steps: 2 + iterations (1 + stages) of them. Throws InputError for settings out of
+/// range (photons, iterations or samples below 1, an analytic reference where it does not apply).
+RenderResult render(const Case& c, const RenderCase& rc, const RenderSettings& s,
+                    const std::function<void(long, long)>& progress = {});
 
 /// Writes reference.{pfm,png}, STAGE.{pfm,png}, STAGE-diff.png and stages.csv into `dir` (created),
 /// every file atomically. Exposure: the reference's 95th percentile maps to white; difference scale: half the mean

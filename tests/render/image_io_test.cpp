@@ -4,6 +4,7 @@
 // pixels; STAGE-diff.png maps d = clamp((v - ref) / (mean(ref) / 2), -1, 1) to white at 0, red
 // above (g = b = 1 - d), blue below (r = g = 1 + d). The PFMs hold floats, the PNGs were made from
 // doubles: a byte may be either of those at the two ends of a 1e-6 relative interval around v.
+// The render also reports its steps through the progress callback.
 #include <catch2/catch.hpp>
 #include <png.h>
 
@@ -15,6 +16,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "render/image_io.h"
@@ -88,7 +90,9 @@ TEST_CASE("render PNGs decode (libpng) to the tonemapping of their PFMs", "[rend
   s.photons = 3000;
   s.reference_samples = 8;
   s.stages = {Stage::None, Stage::VONOVANA};
-  const RenderResult r = vkd::render::render(c, rc, s);
+  std::vector<std::pair<long, long>> calls;  // the progress steps: hits and mask, reference, photons, 2 stages
+  const RenderResult r = vkd::render::render(c, rc, s, [&](long done, long total) { calls.emplace_back(done, total); });
+  CHECK(calls == std::vector<std::pair<long, long>>{{1, 5}, {2, 5}, {3, 5}, {4, 5}, {5, 5}});
   const auto dir = std::filesystem::temp_directory_path() / "vkd_image_io_test";
   std::filesystem::remove_all(dir);
   write_render_outputs(dir.string(), r);

@@ -55,7 +55,7 @@ int run_render(const RenderOptions& o) {
   if (s.normalize != Normalization::Exact && s.mc_samples < 1) throw InputError("--samples must be >= 1");
   if (s.reference == render::ReferenceKind::Analytic && !render::analytic_reference_applies(rc, s.light))
     throw InputError("--reference analytic needs point lights only and --light direct");
-  render::RenderResult r = render::render(c, rc, s);
+  render::RenderResult r = render::render(c, rc, s, progress_bar());
   render::write_render_outputs(o.out, r);
   std::cerr << "vkd render: " << r.photons_stored << " photons stored, reference (" << render::reference_kind_name(r.reference_kind) << ") "
             << r.reference_time_s << " s, tracing " << r.trace_time_s << " s; " << o.out << "/stages.csv\n";
