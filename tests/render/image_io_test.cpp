@@ -7,6 +7,7 @@
 // The render also reports its steps through the progress callback.
 #include <catch2/catch.hpp>
 #include <png.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -93,7 +94,7 @@ TEST_CASE("render PNGs decode (libpng) to the tonemapping of their PFMs", "[rend
   std::vector<std::pair<long, long>> calls;  // the progress steps: hits and mask, reference, photons, 2 stages
   const RenderResult r = vkd::render::render(c, rc, s, [&](long done, long total) { calls.emplace_back(done, total); });
   CHECK(calls == std::vector<std::pair<long, long>>{{1, 5}, {2, 5}, {3, 5}, {4, 5}, {5, 5}});
-  const auto dir = std::filesystem::temp_directory_path() / "vkd_image_io_test";
+  const auto dir = std::filesystem::temp_directory_path() / ("vkd_image_io_test_" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
   write_render_outputs(dir.string(), r);
   const int w = rc.camera.width, h = rc.camera.height;
@@ -159,7 +160,7 @@ TEST_CASE("encode_png: grey and RGB bytes decode back unchanged", "[render]") {
   std::vector<unsigned char> grey(std::size_t(w * h)), rgb(std::size_t(3 * w * h));
   for (std::size_t i = 0; i < grey.size(); ++i) grey[i] = (unsigned char)(37 * i + 11);
   for (std::size_t i = 0; i < rgb.size(); ++i) rgb[i] = (unsigned char)(101 * i + 3);
-  const auto dir = std::filesystem::temp_directory_path() / "vkd_image_io_test_encode";
+  const auto dir = std::filesystem::temp_directory_path() / ("vkd_image_io_test_encode_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   for (bool is_rgb : {false, true}) {
     const std::string path = (dir / (is_rgb ? "rgb.png" : "grey.png")).string();
