@@ -93,11 +93,11 @@ vkd_library(src/check SOURCES result_check.cpp golden_reference.cpp PUBLIC vkd_c
 vkd_library(src/report SOURCES error_report.cpp PUBLIC vkd_reference vkd_fast vkd_core)
 
 # --- rendering: photon tracing, stages per pixel, reference images (no CGAL header here) -----
-find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)   # Debian libpng-dev: the PNG writer (src/render/image_io.cpp)
 vkd_library(src/render SOURCES
   render_case.cpp light_sampler.cpp photon_tracer.cpp image_io.cpp reference_image.cpp stage_skips.cpp
   renderer.cpp
-  PUBLIC vkd_estimate vkd_fast vkd_core TBB::tbb PRIVATE ZLIB::ZLIB)
+  PUBLIC vkd_estimate vkd_fast vkd_core TBB::tbb PRIVATE PNG::PNG)
 
 # --- stability report on stiff cases (exact + closed-form + fast) ----------------------------
 vkd_library(src/stability SOURCES stability.cpp PUBLIC vkd_reference vkd_fast vkd_core)
@@ -143,6 +143,7 @@ add_executable(vkd_tests
   tests/render/render_case_test.cpp
   tests/render/reference_image_test.cpp
   tests/render/corner_estimate_test.cpp
+  tests/render/image_io_test.cpp
   tests/estimate/mc_normalizer_test.cpp
   tests/stiff/stiff_cases_test.cpp
   tests/src/double_double_test.cpp
@@ -150,7 +151,7 @@ add_executable(vkd_tests
   tests/src/json_lines_test.cpp
 )
 target_link_libraries(vkd_tests PRIVATE vkd_render vkd_estimate vkd_check vkd_reference vkd_io vkd_fast vkd_core Catch2::Catch2WithMain
-                      VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+                      VTK::CommonCore VTK::CommonDataModel VTK::IOXML PNG::PNG)
 target_compile_definitions(vkd_tests PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                               VKD_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
 include(Catch)
