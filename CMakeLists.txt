@@ -174,6 +174,9 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME cli_factor COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/tools/cli_test.py $<TARGET_FILE:vkd>)
 add_test(NAME estimators_cli COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/estimators_cli_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
 add_test(NAME domains_cli COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/domains_cli_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
+# --shard over a private single-node Slurm (tools/slurm); exit 77 = skipped with the reason (not under VKD_REQUIRE_SLURM=1)
+add_test(NAME slurm_shards COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/slurm_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
+set_tests_properties(slurm_shards PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 300)
 # ParaView checks of `vkd domains` (pvpython, headless under an Xvfb each test starts with -displayfd); exit 77 = skipped with the reason
 foreach(mode integrals screenshot)
   add_test(NAME paraview_domains_${mode}
