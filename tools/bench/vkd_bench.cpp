@@ -299,35 +299,40 @@ Case sponza_centroids(const Scene& scene) {
   return cen;
 }
 
+// "Pixels": first hits of `count` seeded camera rays through the pixels of a width x height image
+// from the floor case's observer in the atrium (looking at (0, 10, 0), y up, 60 degrees vertical
+// field of view), h = 2, the floor set's two ancestors. Rays that hit nothing are drawn again.
+Case sponza_pixels(const Case& floor, const fast::EmbreeScene& rays, std::size_t count, int width, int height,
+                   std::uint64_t seed) {
+  Case pix;
+  pix.scene = floor.scene;
+  pix.kernel.h = {2, 2, 2};
+  pix.observer = floor.observer;
+  const Vec3 o = *floor.observer, look{0, 10, 0}, up{0, 1, 0};
+  auto unit = [](Vec3 v) { return (1.0 / std::sqrt(dot(v, v))) * v; };
+  const Vec3 f = unit(look - o), r = unit(cross(f, up)), u = cross(r, f);
+  const double t = std::tan(M_PI / 6), aspect = double(width) / height;
+  std::mt19937_64 g(seed);
+  while (pix.queries.size() < count) {
+    const int px = int(g() % unsigned(width)), py = int(g() % unsigned(height));
+    const double sx = (2.0 * (px + 0.5) / width - 1.0) * t * aspect, sy = (1.0 - 2.0 * (py + 0.5) / height) * t;
+    const auto hit = rays.intersect(o, unit(f + sx * r + sy * u));
+    if (hit.tri == fast::EmbreeScene::kNone) continue;
+    Query q;
+    q.x = hit.p;
+    q.ancestors = floor.queries[0].ancestors;
+    pix.queries.push_back(q);
+  }
+  return pix;
+}
+
 // `floor`: the shared floor case (../shared/perf/sponza_floor.json), its scene Sponza.
 void bench_sponza_sets(const Case& floor, const std::string& shared) {
   const Scene& scene = floor.scene;
   fast::EmbreeScene rays(scene.triangles);
   ExactReference ref(scene);
   bench_query_set(floor, "sponza floor", rays, ref);
-  // "Pixels": first hits of seeded camera rays from the observer in the atrium (looking at
-  // (0, 10, 0), y up, 60 degrees, 64 x 48), h = 2, the floor set's two ancestors.
-  Case pix;
-  pix.scene = scene;
-  pix.kernel.h = {2, 2, 2};
-  pix.observer = floor.observer;
-  {
-    const Vec3 o = *floor.observer, look{0, 10, 0}, up{0, 1, 0};
-    auto unit = [](Vec3 v) { return (1.0 / std::sqrt(dot(v, v))) * v; };
-    const Vec3 f = unit(look - o), r = unit(cross(f, up)), u = cross(r, f);
-    const double t = std::tan(M_PI / 6), aspect = 64.0 / 48.0;
-    std::mt19937_64 g(11);
-    while (pix.queries.size() < 6) {
-      const int px = int(g() % 64), py = int(g() % 48);
-      const double sx = (2.0 * (px + 0.5) / 64 - 1.0) * t * aspect, sy = (1.0 - 2.0 * (py + 0.5) / 48) * t;
-      const auto hit = rays.intersect(o, unit(f + sx * r + sy * u));
-      if (hit.tri == fast::EmbreeScene::kNone) continue;
-      Query q;
-      q.x = hit.p;
-      q.ancestors = floor.queries[0].ancestors;
-      pix.queries.push_back(q);
-    }
-  }
+  const Case pix = sponza_pixels(floor, rays, 6, 64, 48, 11);
   write_case("bench_sponza_pixels.json", pix, shared + "/scenes/sponza.obj");
   bench_query_set(pix, "sponza pixels", rays, ref);
   const Case cen = sponza_centroids(scene);
@@ -343,6 +348,17 @@ int main(int argc, char** argv) {
   // [6] runs outside the one-thread cap below (it measures one core and two cores itself).
   if (argc > 3 && std::string(argv[3]) == "sponza-sets") {  // tools/bench/run sponza-sets: [6] alone
     bench_sponza_sets(load_case(shared + "/perf/sponza_floor.json"), shared);
+    return 0;
+  }
+  if (argc > 3 && std::string(argv[3]) == "sponza-image") {
+    // tools/bench/run sponza-image: writes bench_sponza_image256.json, 64 random pixels of a
+    // 256 x 256 image (the pixel set's camera), to time a whole exact reference image by sampling
+    // (README, "Sharding over Slurm").
+    const Case floor = load_case(shared + "/perf/sponza_floor.json");
+    fast::EmbreeScene rays(floor.scene.triangles);
+    write_case("bench_sponza_image256.json", sponza_pixels(floor, rays, 64, 256, 256, 256),
+               shared + "/scenes/sponza.obj");
+    std::printf("wrote bench_sponza_image256.json: 64 random pixels of a 256 x 256 Sponza image\n");
     return 0;
   }
   auto one = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, 1);
