@@ -8,10 +8,18 @@ std::unique_ptr<Estimator> make_mc();
 std::unique_ptr<Estimator> make_mc_stratified();
 std::unique_ptr<Estimator> make_mc_cv();
 
+std::unique_ptr<Estimator> make_estimator(FactorMethod m) {
+  switch (m) {
+    case FactorMethod::Mc: return make_mc();
+    case FactorMethod::McStratified: return make_mc_stratified();
+    case FactorMethod::McCv: return make_mc_cv();
+    default: return nullptr;
+  }
+}
+
 std::unique_ptr<Estimator> make_estimator(const std::string& name) {
-  if (name == "mc") return make_mc();
-  if (name == "mc-stratified") return make_mc_stratified();
-  if (name == "mc-cv") return make_mc_cv();
+  for (const auto& [n, m] : kFactorMethodNames)
+    if (name == n) return make_estimator(m);
   return nullptr;
 }
 
@@ -49,6 +57,11 @@ void fill_visible_factors(QueryEstimate& e, std::size_t M, const std::function<V
   }
 }
 
-std::vector<std::string> estimator_names() { return {"mc", "mc-stratified", "mc-cv"}; }
+std::vector<std::string> estimator_names() {
+  std::vector<std::string> v;
+  for (const auto& [n, m] : kFactorMethodNames)
+    if (is_stochastic(m)) v.push_back(n);
+  return v;
+}
 
 }  // namespace vkd::fast

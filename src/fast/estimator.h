@@ -3,6 +3,7 @@
 // mc_cv.cpp. Deterministic: results depend only on (seed, query index, sample index), never on
 // the number of threads (counter-based random numbers, reductions in a fixed order).
 #pragma once
+#include "fast/factor_method.h"
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -84,9 +85,11 @@ class Estimator {
                                  const EstimatorSettings& set) const = 0;
 };
 
-/// "mc", "mc-stratified" or "mc-cv"; nullptr for another name.
+/// The estimator of a stochastic method (is_stochastic(m)); nullptr for another method.
+std::unique_ptr<Estimator> make_estimator(FactorMethod m);
+/// The same by name ("mc", "mc-stratified" or "mc-cv", kFactorMethodNames); nullptr for another name.
 std::unique_ptr<Estimator> make_estimator(const std::string& name);
-/// The names make_estimator accepts.
+/// The names of the stochastic methods, in table order.
 std::vector<std::string> estimator_names();
 
 }  // namespace vkd::fast

@@ -39,10 +39,10 @@ MethodFactors from_estimate(const fast::QueryEstimate& e) {
   return m;
 }
 
-StabilityMethod stochastic(const std::string& name) {
-  StabilityMethod m{name, true, [](const Case& c) { return std::make_unique<RaysState>(c); }, {}};
-  m.run = [name](const Case& c, MethodState* st, std::size_t qi, const StabilitySettings& s) {
-    auto est = fast::make_estimator(name);
+StabilityMethod stochastic(FactorMethod method) {
+  StabilityMethod m{factor_method_name(method), true, [](const Case& c) { return std::make_unique<RaysState>(c); }, {}};
+  m.run = [method](const Case& c, MethodState* st, std::size_t qi, const StabilitySettings& s) {
+    auto est = fast::make_estimator(method);
     const fast::FastScene fs{c.scene.triangles, static_cast<RaysState*>(st)->rays};
     const Query& q = c.queries[qi];
     return from_estimate(est->estimate(fs, c.kernel, q.x, c.observer, q.ancestors, qi, {s.samples, s.seed}));
@@ -91,14 +91,14 @@ std::string csv_field(std::string s) {
 
 std::vector<StabilityMethod> stability_methods() {
   std::vector<StabilityMethod> v;
-  v.push_back({"closed-form", false, {}, [](const Case& c, MethodState*, std::size_t qi, const StabilitySettings&) {
+  v.push_back({factor_method_name(FactorMethod::ClosedForm), false, {}, [](const Case& c, MethodState*, std::size_t qi, const StabilitySettings&) {
                  MethodFactors m;
                  m.full = closed_form_full(c.scene.triangles, c.kernel, c.queries[qi].x).full;
                  m.full_pieces = long(clipped_pieces(c.scene.triangles, c.kernel, c.queries[qi].x).size());
                  return m;
                }});
   // --- further deterministic methods: one entry each ------------------------------------------
-  StabilityMethod fs{"float-split", false, [](const Case& c) { return std::make_unique<RaysState>(c); }, {}};
+  StabilityMethod fs{factor_method_name(FactorMethod::FloatSplit), false, [](const Case& c) { return std::make_unique<RaysState>(c); }, {}};
   fs.run = [](const Case& c, MethodState* st, std::size_t qi, const StabilitySettings&) {
     const fast::FastScene f{c.scene.triangles, static_cast<RaysState*>(st)->rays};
     const Query& q = c.queries[qi];
@@ -110,7 +110,7 @@ std::vector<StabilityMethod> stability_methods() {
     return m;
   };
   v.push_back(std::move(fs));
-  v.push_back(stochastic("mc"));
+  v.push_back(stochastic(FactorMethod::Mc));
   return v;
 }
 

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "vkd/case.h"
+#include "vkd/photon_io.h"
 #include "vkd/photon_map.h"
 
 using namespace vkd;

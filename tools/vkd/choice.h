@@ -10,6 +10,14 @@
 
 namespace vkd::cli {
 
+/// "a | b | c": the names of a table, for an option's help text.
+template <class E, std::size_t N>
+std::string choice_list(const std::array<std::pair<const char*, E>, N>& names) {
+  std::string list;
+  for (const auto& [name, v] : names) list += (list.empty() ? "" : " | ") + std::string(name);
+  return list;
+}
+
 template <class E, std::size_t N>
 E parse_choice(const std::string& flag, const std::string& value,
                const std::array<std::pair<const char*, E>, N>& names) {

@@ -8,6 +8,7 @@
 #include "vkd/case_digest.h"
 #include "vkd/error.h"
 #include "vkd/shard.h"
+#include "vkd/photon_io.h"
 
 #include <tbb/parallel_for.h>
 

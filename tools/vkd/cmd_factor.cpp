@@ -2,6 +2,7 @@
 #include <chrono>
 #include <memory>
 
+#include "choice.h"
 #include "command.h"
 #include "vkd/case_digest.h"
 #include "vkd/closed_form.h"
@@ -10,6 +11,7 @@
 #include "vkd/exact_domains.h"
 #include "fast/estimate_json.h"
 #include "fast/estimator.h"
+#include "fast/factor_method.h"
 #include "fast/float_split.h"
 
 #include <tbb/parallel_for.h>
@@ -58,6 +60,7 @@ ojson exact_query_json(const ExactQueryResult& r, bool photons, int digits) {
 }
 
 int run_factor(const FactorOptions& o) {
+  const FactorMethod method = parse_choice("--method", o.method, kFactorMethodNames);
   const Shard shard = o.shard.empty() ? Shard{} : parse_shard(o.shard, "--shard");
   Case c = load_case(o.case_path);
   print_warnings(c);
@@ -70,10 +73,10 @@ int run_factor(const FactorOptions& o) {
   ojson j;
   j["method"] = o.method;
   // What a golden file is checked against (vkd check --reference): the case's content.
-  if (o.method == "exact") j["digest"] = case_digest(c);
+  if (method == FactorMethod::Exact) j["digest"] = case_digest(c);
   j["queries"] = ojson::array();
   const auto threads = thread_cap(o.threads);
-  if (o.method == "exact") {
+  if (method == FactorMethod::Exact) {
     ExactReference ref(c.scene);
     ExactOptions eo;
     eo.ancestors = o.sides == "ancestors";
@@ -86,7 +89,7 @@ int run_factor(const FactorOptions& o) {
       out[i] = exact_query_json(r, !q.photons.empty(), o.digits);
     }, tbb::simple_partitioner());
     for (auto& jq : out) j["queries"].push_back(std::move(jq));
-  } else if (o.method == "closed-form") {
+  } else if (method == FactorMethod::ClosedForm) {
     for (std::size_t qi : mine) {
       const auto& q = c.queries[qi];
       auto t0 = std::chrono::steady_clock::now();
@@ -101,7 +104,8 @@ int run_factor(const FactorOptions& o) {
     }
   }
   // --- further methods ------------------------------------------------------------------------
-  else if (auto est = fast::make_estimator(o.method)) {
+  else if (is_stochastic(method)) {
+    auto est = fast::make_estimator(method);
     if (o.samples < 2) throw InputError("--samples must be at least 2 for method '" + o.method + "' (a stderr needs two)");
     fast::EmbreeScene rays(c.scene.triangles);
     const fast::FastScene fs{c.scene.triangles, rays};
@@ -115,7 +119,7 @@ int run_factor(const FactorOptions& o) {
       const auto& q = c.queries[qi];
       j["queries"].push_back(fast::estimate_json(est->estimate(fs, c.kernel, q.x, c.observer, q.ancestors, qi, set), o.timing));
     }
-  } else if (o.method == "float-split") {
+  } else if (method == FactorMethod::FloatSplit) {
     fast::EmbreeScene rays(c.scene.triangles);
     const fast::FastScene fs{c.scene.triangles, rays};
     std::size_t failed = 0;
@@ -130,8 +134,6 @@ int run_factor(const FactorOptions& o) {
       j["queries"].push_back(jq);
     }
     j["failed_queries"] = failed;
-  } else {
-    throw InputError("unknown method '" + o.method + "' (exact, closed-form, float-split, mc, mc-stratified, mc-cv)");
   }
   if (shard.sharded())
     mark_part(j, shard, c.queries.size(),
@@ -150,7 +152,7 @@ Command add_factor(CLI::App& app) {
   auto o = std::make_shared<FactorOptions>();
   auto* sub = app.add_subcommand("factor", "normalization factors of a case's queries, as JSON");
   sub->add_option("case", o->case_path, "case file (JSON)")->required();
-  sub->add_option("--method", o->method, "exact | closed-form | float-split | mc | mc-stratified | mc-cv");
+  sub->add_option("--method", o->method, choice_list(kFactorMethodNames) + " (default exact)");
   sub->add_option("--digits", o->digits, "significant digits of exact values (1..50; default 17)")
       ->check(CLI::Range(1, 50));
   sub->add_option("--sides", o->sides, "observer: D(y,x) only; ancestors: also V(y,x,a_j) (default)")
