@@ -142,7 +142,7 @@ struct ExactReference::Impl {
     std::vector<Halfspace> planes;
     const std::size_t n = r.cover3.size();
     for (std::size_t e = 0; e < n; ++e) {
-      Halfspace h(crossq(sub(r.cover3[e], v), sub(r.cover3[(e + 1) % n], v)), v);
+      Halfspace h(cross3(sub3(r.cover3[e], v), sub3(r.cover3[(e + 1) % n], v)), v);
       if (h.eval(r.cover_centroid) < 0) h.flip();
       planes.push_back(h);
     }
@@ -483,12 +483,7 @@ struct ExactReference::Impl {
       QTri tr = qtri(t);
       if (!r.frame.init(tr)) continue;  // degenerate triangle: zero area
       const QRing tri_ring = r.frame.ccw_ring(tr);
-      QRing ring = tri_ring;
-      for (const auto& hp : r.frame.box_halfplanes(lo, hi)) {
-        ring = clip_halfplane(ring, hp);
-        if (ring.size() < 3) break;
-      }
-      ring = simplify_ring(ring);
+      QRing ring = simplify_ring(r.frame.clip_to_box(tri_ring, lo, hi));
       if (ring.empty() || ring_area2(ring) == 0) continue;
       QRing cover;
       if (ring == tri_ring) {
@@ -597,11 +592,8 @@ SqrtSum ExactReference::tangent_factor(const KernelBox& k, const Vec3& xd, std::
   const ExactBox box(k, xd);
   const Q3 &x = box.x, &lo = box.lo, &hi = box.hi, &invh = box.invh;
   // The plane's part inside the box projects into the box's rectangle on axes i, j.
-  QRing ring = {{lo[f.i], lo[f.j]}, {hi[f.i], lo[f.j]}, {hi[f.i], hi[f.j]}, {lo[f.i], hi[f.j]}};
-  for (const auto& hp : f.box_halfplanes(lo, hi)) {
-    ring = clip_halfplane(ring, hp);
-    if (ring.size() < 3) return zero;
-  }
+  QRing ring = f.clip_to_box({{lo[f.i], lo[f.j]}, {hi[f.i], lo[f.j]}, {hi[f.i], hi[f.j]}, {lo[f.i], hi[f.j]}}, lo, hi);
+  if (ring.size() < 3) return zero;
   ring = simplify_ring(ring);
   if (ring.empty()) return zero;
   Domain d;

@@ -10,6 +10,7 @@
 
 #include "vkd/exact_number.h"
 #include "vkd/mpfr_interval.h"
+#include "vkd/piece_finish.h"
 #include "vkd/plane_frame.h"
 #include "vkd/polygon_integral.h"
 
@@ -47,13 +48,9 @@ inline void integrate_rings(const PlaneFrame<mpq_class>& f, const std::vector<st
                             SqrtSum& factor, SqrtSum& area) {
   using Q = mpq_class;
   if (rings.empty() || rings[0].empty()) return;
-  const RingIntegral<Q> ri = exact_ring_integral(f, rings, x, invh);
-  Q nk = f.N[f.k] < 0 ? Q(-f.N[f.k]) : f.N[f.k];
-  Q kern = ri.kernel * Q(27, 64) / nk;
-  Q ar = ri.area / nk;
-  const Q v[3] = {f.N[0], f.N[1], f.N[2]};
-  if (kern > 0) factor.add_times_norm(kern, v);
-  if (ar > 0) area.add_times_norm(ar, v);
+  const PieceValues<ScaledNorm<Q>> p = finish_piece(exact_ring_integral(f, rings, x, invh), exact_area_element(f));
+  if (p.factor.coef > 0) factor.add_times_norm(p.factor.coef, p.factor.v.data());
+  if (p.area.coef > 0) area.add_times_norm(p.area.coef, p.area.v.data());
 }
 
 /// The same as integrate_rings, with the kernel integral deferred: the closed form is evaluated
@@ -92,17 +89,17 @@ inline void integrate_rings_deferred(std::shared_ptr<const ExactPieceGeometry> g
     for (const auto& p : r) ring.push_back({I(p[0]), I(p[1])});
     add_ring(ri, ring, oi, to_u);
   }
-  Q nk = f.N[f.k] < 0 ? Q(-f.N[f.k]) : f.N[f.k];
-  const Q v[3] = {f.N[0], f.N[1], f.N[2]};
+  // The finish with the kernel integral left as a factor of 1: it is the deferred number below.
+  const PieceValues<ScaledNorm<Q>> p = finish_piece(RingIntegral<Q>{Q(1), ar}, exact_area_element(f));
   const I& K = ri.kernel;
   if (!(mpfr_zero_p(K.lo()) && mpfr_zero_p(K.hi()))) {
     std::array<Q, 3> xc = x, hc = invh;
     auto c = std::make_shared<const DeferredRational>(K.lo(), K.hi(), [geom, xc, hc] {
       return exact_ring_integral(geom->frame, geom->rings, xc, hc).kernel;
     });
-    factor.add_times_norm(Q(27, 64) / nk, std::move(c), v);
+    factor.add_times_norm(p.factor.coef, std::move(c), p.factor.v.data());
   }
-  if (ar > 0) area.add_times_norm(ar / nk, v);
+  if (p.area.coef > 0) area.add_times_norm(p.area.coef, p.area.v.data());
 }
 
 }  // namespace vkd

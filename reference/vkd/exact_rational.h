@@ -29,11 +29,6 @@ using EFT = EK::FT;
 using EP2 = EK::Point_2;
 
 Q3 q3(const Vec3& v) { return {Q(v[0]), Q(v[1]), Q(v[2])}; }
-Q3 sub(const Q3& a, const Q3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Q3 crossq(const Q3& a, const Q3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-Q dotq(const Q3& a, const Q3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 // Conservative double bounds of a rational (outward by one ulp).
 double down(const Q& q) { return std::nextafter(q.get_d(), -HUGE_VAL); }
@@ -61,7 +56,7 @@ struct Halfspace {
     n = {-n[0], -n[1], -n[2]};
     set_intervals();
   }
-  Q eval(const Q3& q) const { return dotq(n, sub(q, o)); }
+  Q eval(const Q3& q) const { return dot3(n, sub3(q, o)); }
   // f(q) on double input points, as an interval that certainly contains the exact value.
   IV eval(const Vec3& q) const {
     return ni[0] * (IV(q[0]) - oi[0]) + ni[1] * (IV(q[1]) - oi[1]) + ni[2] * (IV(q[2]) - oi[2]);

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "vkd/piece_finish.h"
 #include "vkd/split_visibility.h"
 
 namespace vkd::fast {
@@ -14,9 +15,8 @@ namespace {
 void values(const SplitDomain<double>& d, double& F, double& A, bool& negative) {
   F = A = 0;
   for (const auto& t : d.terms) {
-    const auto& N = t.frame.N;
-    const double elem = std::sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]) / std::fabs(N[t.frame.k]);
-    const double f = t.integral.kernel * elem * (27.0 / 64.0), a = t.integral.area * elem;
+    const PieceValues<double> v = finish_piece(t.integral, area_element(t.frame));
+    const double f = v.factor, a = v.area;
     if (f < 0 || a < 0) negative = true;
     F += f;
     A += a;

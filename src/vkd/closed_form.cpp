@@ -1,6 +1,7 @@
 #include "vkd/closed_form.h"
 
 #include "vkd/double_double.h"
+#include "vkd/piece_finish.h"
 
 #include <algorithm>
 #include <cmath>
@@ -33,11 +34,7 @@ std::vector<ClippedPiece> clipped_pieces(const std::vector<Triangle>& triangles,
     bool inside = true;  // a triangle inside the box is its own clipped piece: skip the clipping
     for (int v = 0; v < 3; ++v)
       for (int m = 0; m < 3; ++m) inside = inside && loc[v][m] >= lo[m] && loc[v][m] <= hi[m];
-    if (!inside)
-      for (const auto& hp : f.box_halfplanes(lo, hi)) {
-        ring = clip_halfplane(ring, hp);
-        if (ring.size() < 3) break;
-      }
+    if (!inside) ring = f.clip_to_box(std::move(ring), lo, hi);
     if (ring.size() < 3) continue;
     RingIntegral<DD> ri;
     if (!integrate)  // the area alone, by the shoelace formula of the fan
@@ -48,11 +45,11 @@ std::vector<ClippedPiece> clipped_pieces(const std::vector<Triangle>& triangles,
       return std::array<DD, 3>{P[0] / hd[0], P[1] / hd[1], P[2] / hd[2]};
     };
     if (integrate) add_ring(ri, ring, ring[0], to_u);
-    const DD elem = sqrt(f.N[0] * f.N[0] + f.N[1] * f.N[1] + f.N[2] * f.N[2]) / abs(f.N[f.k]);
+    const PieceValues<DD> v = finish_piece(ri, area_element(f));
     ClippedPiece pc;
     pc.triangle = ti;
-    if (ri.kernel > DD(0)) pc.factor = double(ri.kernel * elem * (DD(27) / DD(64)));
-    if (ri.area > DD(0)) pc.area = double(ri.area * elem);
+    if (ri.kernel > DD(0)) pc.factor = double(v.factor);
+    if (ri.area > DD(0)) pc.area = double(v.area);
     if (!(pc.area > 0)) continue;
     // the double-precision frame and rings the samplers use
     PlaneFrame<double>& fd = pc.frame;

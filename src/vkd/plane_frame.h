@@ -21,13 +21,8 @@ struct PlaneFrame {
 
   /// False when the triangle is degenerate (N = 0): it has no plane and no area.
   bool init(const std::array<std::array<T, 3>, 3>& tri) {
-    std::array<T, 3> e1, e2;
-    for (int m = 0; m < 3; ++m) {
-      A[m] = tri[0][m];
-      e1[m] = tri[1][m] - tri[0][m];
-      e2[m] = tri[2][m] - tri[0][m];
-    }
-    N = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    A = tri[0];
+    N = cross3(sub3(tri[1], tri[0]), sub3(tri[2], tri[0]));
     auto absT = [](const T& v) { return v < T(0) ? T(-v) : v; };
     k = 0;
     for (int m = 1; m < 3; ++m)
@@ -49,9 +44,7 @@ struct PlaneFrame {
     return p;
   }
   /// Signed value N . (p - A): zero on the plane, its sign tells the side.
-  T side(const std::array<T, 3>& p) const {
-    return N[0] * (p[0] - A[0]) + N[1] * (p[1] - A[1]) + N[2] * (p[2] - A[2]);
-  }
+  T side(const std::array<T, 3>& p) const { return dot3(N, sub3(p, A)); }
   /// The triangle's vertices in projection coordinates, counter-clockwise.
   std::vector<Pt2<T>> ccw_ring(const std::array<std::array<T, 3>, 3>& tri) const {
     std::vector<Pt2<T>> r = {project(tri[0]), project(tri[1]), project(tri[2])};
@@ -62,6 +55,17 @@ struct PlaneFrame {
   std::vector<std::array<T, 3>> box_halfplanes(const std::array<T, 3>& lo, const std::array<T, 3>& hi) const {
     return {{T(1), T(0), -lo[i]}, {T(-1), T(0), hi[i]}, {T(0), T(1), -lo[j]},
             {T(0), T(-1), hi[j]}, {alpha, beta, gamma - lo[k]}, {-alpha, -beta, hi[k] - gamma}};
+  }
+  /// The part of the polygon `ring` (projection coordinates, e.g. ccw_ring()) inside the box
+  /// lo <= p <= hi: clipped by the box's six half-planes in this frame (Sutherland-Hodgman);
+  /// fewer than 3 points when nothing of it is left. The one box clip of the exact, double-double
+  /// and double paths.
+  std::vector<Pt2<T>> clip_to_box(std::vector<Pt2<T>> ring, const std::array<T, 3>& lo, const std::array<T, 3>& hi) const {
+    for (const auto& hp : box_halfplanes(lo, hi)) {
+      ring = clip_halfplane(ring, hp);
+      if (ring.size() < 3) break;
+    }
+    return ring;
   }
 };
 

@@ -76,11 +76,7 @@ class SplitVisibility {
       r.t = t;
       const auto tri = local(t, x);
       if (!r.f.init(tri)) continue;
-      r.ring = r.f.ccw_ring(tri);
-      for (const auto& hp : r.f.box_halfplanes(lo, hi)) {
-        r.ring = clip_halfplane(r.ring, hp);
-        if (r.ring.size() < 3) break;
-      }
+      r.ring = r.f.clip_to_box(r.f.ccw_ring(tri), lo, hi);
       if (r.ring.size() < 3 || !(area2(r.ring) > T(0))) continue;
       r.centroid = {T(0), T(0), T(0)};
       for (const auto& p : r.ring) {
@@ -129,13 +125,9 @@ class SplitVisibility {
   };
   struct Half {
     P3<T> n, o;
-    T eval(const P3<T>& q) const { return n[0] * (q[0] - o[0]) + n[1] * (q[1] - o[1]) + n[2] * (q[2] - o[2]); }
+    T eval(const P3<T>& q) const { return dot3(n, sub3(q, o)); }
   };
 
-  static P3<T> sub(const P3<T>& a, const P3<T>& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-  static P3<T> crs(const P3<T>& a, const P3<T>& b) {
-    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-  }
   static T area2(const std::vector<Pt2<T>>& r) {
     T s(0);
     for (std::size_t i = 0; i < r.size(); ++i) s += cross2(r[0], r[i], r[(i + 1) % r.size()]);
@@ -174,7 +166,7 @@ class SplitVisibility {
     std::vector<Half> planes;
     const std::size_t n = r.ring3.size();
     for (std::size_t e = 0; e < n; ++e) {
-      Half h{crs(sub(r.ring3[e], v), sub(r.ring3[(e + 1) % n], v)), v};
+      Half h{cross3(sub3(r.ring3[e], v), sub3(r.ring3[(e + 1) % n], v)), v};
       if (h.eval(r.centroid) < T(0)) h.n = {-h.n[0], -h.n[1], -h.n[2]};
       planes.push_back(h);
     }
@@ -194,7 +186,7 @@ class SplitVisibility {
     for (std::size_t o : candidates_(lo, hi)) {
       if (o == r.t) continue;
       const auto ot = local(o, x);
-      const P3<T> on = crs(sub(ot[1], ot[0]), sub(ot[2], ot[0]));
+      const P3<T> on = cross3(sub3(ot[1], ot[0]), sub3(ot[2], ot[0]));
       if (on[0] == T(0) && on[1] == T(0) && on[2] == T(0)) continue;
       if (on[0] * (v[0] - ot[0][0]) + on[1] * (v[1] - ot[0][1]) + on[2] * (v[2] - ot[0][2]) == T(0)) continue;
       const T b0 = base.eval(ot[0]), b1 = base.eval(ot[1]), b2 = base.eval(ot[2]);

@@ -1,6 +1,7 @@
 // The templated splitting algorithm instantiated with exact rationals must reproduce the exact
 // reference (CGAL Boolean operations) exactly, and in double it must agree closely on benign
 // scenes: two independent implementations of the same domains checked against each other.
+#include "vkd/piece_finish.h"
 #include "vkd/split_visibility.h"
 
 #include <catch2/catch.hpp>
@@ -19,12 +20,10 @@ namespace {
 SqrtSum exact_value(const SplitDomain<mpq_class>& d, bool area) {
   SqrtSum s;
   for (const auto& t : d.terms) {
-    const auto& N = t.frame.N;
-    mpq_class nk = N[t.frame.k] < 0 ? mpq_class(-N[t.frame.k]) : N[t.frame.k];
-    mpq_class c = (area ? t.integral.area : t.integral.kernel * mpq_class(27, 64)) / nk;
-    const mpq_class v[3] = {N[0], N[1], N[2]};
-    if (c > 0) s.add_times_norm(c, v);
-    REQUIRE(c >= 0);
+    const PieceValues<ScaledNorm<mpq_class>> p = finish_piece(t.integral, exact_area_element(t.frame));
+    const ScaledNorm<mpq_class>& c = area ? p.area : p.factor;
+    if (c.coef > 0) s.add_times_norm(c.coef, c.v.data());
+    REQUIRE(c.coef >= 0);
   }
   return s;
 }
@@ -85,10 +84,7 @@ TEST_CASE("splitting in double agrees with the reference on benign cases", "[spl
     SplitResult<double> d = split.query(c.kernel, q.x, c.observer, q.ancestors);
     auto val = [](const SplitDomain<double>& dom) {
       double F = 0;
-      for (const auto& t : dom.terms) {
-        const auto& N = t.frame.N;
-        F += t.integral.kernel * (27.0 / 64.0) * std::sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]) / std::fabs(N[t.frame.k]);
-      }
+      for (const auto& t : dom.terms) F += finish_piece(t.integral, area_element(t.frame)).factor;
       return F;
     };
     REQUIRE(std::fabs(val(d.full) - r.full.factor.to_double()) < 1e-14);
