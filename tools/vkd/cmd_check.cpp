@@ -15,12 +15,15 @@
 #include "vkd/json_lines.h"
 #include "vkd/exact_domains.h"
 
+#include <tbb/parallel_for.h>
+
 namespace vkd::cli {
 
 namespace {
 
 struct CheckCliOptions {
   std::string case_path, results_path, junit;
+  int threads = 0;        // 0: TBB's default (all cores)
   std::string reference;  // golden file (vkd factor --method exact output); empty: recompute
   CheckOptions opt;
 };
@@ -62,15 +65,18 @@ int run_check(const CheckCliOptions& o) {
   if (!o.reference.empty()) {
     require_golden_covers(expected, c, results, o.reference);
   } else {
+    // Queries are independent: computed in parallel (the values do not depend on the threads).
     ExactReference ref(c.scene);
-    for (const auto& q : c.queries) {
+    const auto threads = thread_cap(o.threads);
+    expected.resize(c.queries.size());
+    tbb::parallel_for(std::size_t(0), c.queries.size(), [&](std::size_t qi) {
+      const Query& q = c.queries[qi];
       ExactQueryResult r = ref.query(c.kernel, q.x, c.observer, q.ancestors, {});
-      ExpectedQuery e;
+      ExpectedQuery& e = expected[qi];
       e.full = r.full.factor.to_double();
       if (r.observer) e.observer = r.observer->factor.to_double();
       for (const auto& d : r.ancestors) e.ancestors.push_back(d.factor.to_double());
-      expected.push_back(e);
-    }
+    }, tbb::simple_partitioner());
   }
   const CheckReport rep = check_results(expected, results, o.results_path, o.opt);
   const CheckRun run{std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), !o.reference.empty(),
@@ -105,6 +111,8 @@ Command add_check(CLI::App& app) {
   sub->add_option("--reference", o->reference,
                   "golden file: the stored output of vkd factor CASE --method exact (its digest must match the "
                   "case); the exact factors are read from it, not recomputed");
+  sub->add_option("--threads", o->threads, "worker threads of the recomputed reference (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--junit", o->junit, "also write a JUnit XML report to this file (atomically)");
   return {sub, [o] { return run_check(*o); }};
 }
