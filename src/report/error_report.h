@@ -1,6 +1,8 @@
 // error_report.h: error against run time of the fast estimators, judged by the exact factors
 // (`vkd report`). For every case, query, factor, estimator and sample count: relative RMSE and
-// mean signed error over R seeds, the mean claimed stderr, and the time per query.
+// mean signed error over R seeds, the mean claimed stderr, and the time per query. After them, the
+// deterministic methods `float-split` and `exact` (the reference itself: error 0 by definition),
+// one run per query each: one point on the same error-against-time plot.
 #pragma once
 #include <functional>
 #include <string>
@@ -16,14 +18,27 @@ struct ReportSettings {
   std::vector<std::string> estimators = {"mc", "mc-stratified", "mc-cv"};
 };
 
+/// The deterministic methods of the report, in the order of their rows.
+inline const std::vector<std::string>& report_deterministic_methods() {
+  static const std::vector<std::string> v = {"float-split", "exact"};
+  return v;
+}
+
 /// One row of report.csv. Errors are in area units; relative ones divide by |exact| (empty
 /// when exact is 0). time_s: mean wall-clock seconds per estimator call (one query).
+/// Deterministic rows (kind "deterministic", after all stochastic rows): samples and seeds 0,
+/// mean = the method's value, rmse = |value - exact|, rel_rmse = rmse / |exact|, claimed stderr 0,
+/// empirical_sd NaN (one run); time_s = float-split: median of 3 timed runs; exact: the one
+/// exact computation of the query, rounding to double included (= exact_time_s). `failures`:
+/// float-split's failures of the query (every factor row of a failed query carries them).
 struct ReportRow {
   std::string case_name, factor, estimator;
   std::size_t query = 0;
   int samples = 0, seeds = 0;
   double exact = 0, mean = 0, mean_signed_error = 0, rmse = 0, rel_rmse = 0, mean_stderr = 0, empirical_sd = 0;
   double time_s = 0, exact_time_s = 0;
+  std::string kind = "stochastic";  ///< "stochastic" or "deterministic"
+  std::vector<std::string> failures;
 };
 
 struct Report {
@@ -39,7 +54,8 @@ Report build_report(const std::vector<std::string>& case_paths, const ReportSett
 std::string report_csv(const Report& r);
 ojson report_json(const Report& r, const ReportSettings& s);
 /// A short Markdown table per case: relative RMSE (pooled over the case's queries and non-zero
-/// factors) and time per query, per estimator and sample count.
+/// factors) and time per query, per estimator and sample count, then one row per deterministic
+/// method (float-split pooled over the queries without failures; failed queries listed).
 std::string report_md(const Report& r, const ReportSettings& s);
 
 }  // namespace vkd

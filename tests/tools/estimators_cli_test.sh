@@ -69,8 +69,9 @@ for f in report.csv report.json report.md error_vs_time.png; do
   [ -s "$tmp/rep/$f" ] && echo "ok   report wrote $f" || { echo "FAIL report did not write $f"; fails=$((fails + 1)); }
 done
 rows=$(($(wc -l <"$tmp/rep/report.csv") - 1))
-# default case: 2 queries with 1 + 1 + 3 and 1 + 1 + 1 factors, 3 estimators, 2 sample counts
-[ "$rows" -eq $(((5 + 3) * 3 * 2)) ] && echo "ok   report.csv has one row per case, query, factor, estimator and sample count" || { echo "FAIL report.csv rows: $rows"; fails=$((fails + 1)); }
+# default case: 2 queries with 1 + 1 + 3 and 1 + 1 + 1 factors, 3 estimators, 2 sample counts,
+# then float-split and exact once each (tests/tools/report_cli_test.py checks those rows)
+[ "$rows" -eq $(((5 + 3) * 3 * 2 + (5 + 3) * 2)) ] && echo "ok   report.csv has one row per case, query, factor, estimator and sample count, and per deterministic method" || { echo "FAIL report.csv rows: $rows"; fails=$((fails + 1)); }
 
 echo "$fails failure(s)"
 [ "$fails" -eq 0 ]

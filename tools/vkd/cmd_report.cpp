@@ -1,6 +1,7 @@
 // vkd report CASE.json... --out DIR [--seeds R]: error against run time of the fast estimators,
-// judged by the exact factors. Writes report.csv, report.json, report.md and error_vs_time.png
-// (by tools/plot_report.py with /usr/bin/python3), each atomically.
+// judged by the exact factors, with the deterministic float-split and exact as one point each.
+// Writes report.csv, report.json, report.md and error_vs_time.png (by tools/plot_report.py with
+// /usr/bin/python3), each atomically.
 #include <unistd.h>
 
 #include <cstdio>
