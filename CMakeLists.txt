@@ -168,6 +168,7 @@ add_test(NAME cli_factor COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests
 add_test(NAME golden_check_cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/tools/golden_check_test.py $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
 add_test(NAME shard_merge_cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/tools/shard_merge_test.py $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
 add_test(NAME estimators_cli COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/estimators_cli_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
+add_test(NAME report_cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/tools/report_cli_test.py $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
 add_test(NAME domains_cli COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/domains_cli_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
 # --shard over a private single-node Slurm (tools/slurm); exit 77 = skipped with the reason (not under VKD_REQUIRE_SLURM=1)
 add_test(NAME slurm_shards COMMAND ${CMAKE_SOURCE_DIR}/tests/tools/slurm_test.sh $<TARGET_FILE:vkd> ${CMAKE_SOURCE_DIR})
