@@ -149,8 +149,9 @@ add_executable(vkd_tests
   tests/src/double_double_test.cpp
   tests/src/mesh_check_test.cpp
   tests/src/json_lines_test.cpp
+  tests/report/error_report_test.cpp
 )
-target_link_libraries(vkd_tests PRIVATE vkd_render vkd_estimate vkd_check vkd_reference vkd_io vkd_fast vkd_core Catch2::Catch2WithMain
+target_link_libraries(vkd_tests PRIVATE vkd_render vkd_estimate vkd_report vkd_check vkd_reference vkd_io vkd_fast vkd_core Catch2::Catch2WithMain
                       VTK::CommonCore VTK::CommonDataModel VTK::IOXML PNG::PNG)
 target_compile_definitions(vkd_tests PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                               VKD_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
