@@ -2,7 +2,7 @@
 //   vkd_bench [SOURCE_DIR] [SHARED_DIR]
 // 1. mc at 512 samples against raw rtcOccluded1 throughput on the same rays (one thread).
 // 2. mc-cv against mc: relative RMSE at equal run time on occluded cases (64 seeds).
-// 3. closed-form triangle integrals per second on one core.
+// 3. closed-form triangle integrals per second on one core (alone: vkd_bench SRC SHARED closed-form).
 // 4. exact against mc (512 samples): time per query on cases/default and on Sponza.
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -362,6 +362,10 @@ int main(int argc, char** argv) {
     return 0;
   }
   auto one = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, 1);
+  if (argc > 3 && std::string(argv[3]) == "closed-form") {  // tools/bench/run closed-form: [3] alone
+    bench_closed_form();
+    return 0;
+  }
   Case def = load_case(src + "/cases/default/case.json");
   bench_rays(def);
   bench_cv(def);
