@@ -63,7 +63,7 @@ endfunction()
 # --- core: types, scene and case I/O, closed form, JSON (no CGAL, no Embree) ---------------
 vkd_library(src/vkd SOURCES
   error.cpp exact_number.cpp scene_io.cpp mesh_check.cpp json_lines.cpp case_io.cpp case_digest.cpp
-  shard.cpp json_out.cpp atomic_file.cpp closed_form.cpp photon_io.cpp photon_map.cpp
+  shard.cpp json_out.cpp atomic_file.cpp closed_form.cpp closed_form_fast.cpp photon_io.cpp photon_map.cpp
   PUBLIC nlohmann_json::nlohmann_json ${GMPXX_LIB} ${MPFR_LIB} ${GMP_LIB}
   PRIVATE OpenMeshCore OpenSSL::Crypto)
 

@@ -33,6 +33,8 @@ struct ClippedPiece {
 /// `candidates`: when given, only these triangle indices (ascending) are considered, e.g. from an
 /// acceleration structure; they must include every triangle meeting the box. `integrate` false:
 /// leave `factor` 0 (samplers that need only the polygons and areas skip the closed form).
+/// `factor` is the fast path's where it answers (as closed_form_full), the rings and areas are
+/// always the double-double path's.
 std::vector<ClippedPiece> clipped_pieces(const std::vector<Triangle>& triangles, const KernelBox& k, const Vec3& x,
                                          const std::vector<std::size_t>* candidates = nullptr, bool integrate = true);
 
@@ -40,7 +42,10 @@ std::vector<ClippedPiece> clipped_pieces(const std::vector<Triangle>& triangles,
 /// polynomial in closed form) in compensated double precision: coordinates local to x taken
 /// exactly (TwoSum), then double-double arithmetic (error-free TwoSum / fma TwoProduct), and
 /// 1 - u^2 formed as (1 - u)(1 + u); each piece rounded once to double. Relative error at most
-/// 1e-12 on cases/stiff (tests/stiff), where plain double loses up to ~1e-8.
+/// 1e-12 on cases/stiff (tests/stiff), where plain double loses up to ~1e-8. Each triangle goes
+/// first through the fast path (closed_form_fast.h: plain double, barycentric clipping, a
+/// nonnegative degree-6 expansion, a rigorous running error bound), which answers when it proves
+/// 2^-44 relative (almost always on ordinary geometry), else through the double-double path.
 /// \warning one square root per triangle (the area element); not exact: rounding remains.
 ClosedForm closed_form_full(const std::vector<Triangle>& triangles, const KernelBox& k, const Vec3& x);
 
