@@ -25,6 +25,7 @@
 
 #include <nlohmann/json.hpp>
 #include "vkd/closed_form.h"
+#include "vkd/closed_form_fast.h"
 #include "vkd/exact_domains.h"
 
 using namespace vkd;
@@ -148,6 +149,26 @@ void bench_closed_form() {
   std::printf("[3] closed-form: %.3g million triangle integrals per second on one core (clipping included; %zu triangles "
               "x %d, checksum %.6g)\n",
               reps * tris.size() / t * 1e-6, tris.size(), reps, sum);
+  // the double-double fallback: the triangles whose fast-path bound proves nothing, timed alone
+  std::vector<Triangle> dd;
+  std::size_t empty = 0;
+  for (const auto& tr : tris) {
+    double f, a;
+    const FastPiece r = fast_closed_form_piece(tr, k, {0, 0, 0}, f, a);
+    if (r == FastPiece::Undecided) dd.push_back(tr);
+    empty += r == FastPiece::Empty;
+  }
+  double t_dd = 0;
+  if (!dd.empty()) {
+    t0 = Clock::now();
+    const int dd_reps = int(std::max<std::size_t>(1, 20000 / dd.size()));
+    for (int r = 0; r < dd_reps; ++r) sum += closed_form_full(dd, k, {0, 0, 0}).full;
+    t_dd = since(t0) / dd_reps;
+  }
+  std::printf("    fast path %zu, empty %zu, double-double fallback %zu triangles (%.2g%%): %.3g million per second, "
+              "%.2g%% of the time\n",
+              tris.size() - dd.size() - empty, empty, dd.size(), 100.0 * dd.size() / tris.size(),
+              dd.empty() ? 0.0 : dd.size() / t_dd * 1e-6, 100 * t_dd * reps / t);
 }
 
 // 4. Exact against mc at 512 samples, time per query.
