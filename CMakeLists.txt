@@ -136,6 +136,7 @@ add_executable(vkd_tests
   tests/reference/shared_scenes_test.cpp
   tests/estimate/density_estimate_test.cpp
   tests/reference/exact_cells_test.cpp
+  tests/reference/exact_stats_test.cpp
   tests/reference/filtered_exact_test.cpp
   tests/src/io/vtk_domains_test.cpp
   tests/fast/estimator_test.cpp

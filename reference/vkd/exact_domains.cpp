@@ -13,6 +13,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <map>
 #include <optional>
@@ -44,8 +45,14 @@ struct ExactBox {
   }
 };
 
+// Counts of one query's work (ExactStats), shared by its receivers across threads.
+struct WorkCounters {
+  std::atomic<std::size_t> passes{0}, candidates{0}, shadows{0}, arrangements{0}, curves{0}, edges{0};
+};
+
 // A receiver: one scene triangle clipped to the box, in its plane frame.
 struct Receiver {
+  WorkCounters* work = nullptr;  // the query's counters
   std::size_t t = 0;
   bool filters = true;  // ExactOptions::filters: false decides everything exactly (the tests' plain path)
   PlaneFrame<Q> frame;
@@ -167,6 +174,10 @@ struct ExactReference::Impl {
                                              tris.begin(), cands};
     tree.traversal(PolytopeQuery{}, trav);
     std::sort(cands.begin(), cands.end());
+    if (r.work) {
+      ++r.work->passes;
+      r.work->candidates += cands.size();
+    }
     if (cands.empty()) return out;
 
     // Projected vertices are lazy exact numbers (CGAL Epeck): an interval now, the exact rational
@@ -366,6 +377,7 @@ struct ExactReference::Impl {
         return out;
       }
       out.add_ring(ids);
+      if (r.work) ++r.work->shadows;
     }
     return out;
   }
@@ -407,6 +419,11 @@ struct ExactReference::Impl {
     for (const ShadowSet* s : sets) s->curves(curves, canon);
     Arrangement arr;
     CGAL::insert(arr, curves.begin(), curves.end());
+    if (r.work) {
+      ++r.work->arrangements;
+      r.work->curves += curves.size();
+      r.work->edges += arr.number_of_edges();
+    }
     // Winding numbers by a breadth-first walk from the unbounded face (winding 0, 0).
     std::vector<Arrangement::Face_handle> queue{arr.unbounded_face()};
     arr.unbounded_face()->data().region = Region::Outside;
@@ -609,7 +626,11 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
   const ExactBox box(k, xd);
   const Q3 &x = box.x, &lo = box.lo, &hi = box.hi, &invh = box.invh;
   std::vector<Receiver> rs = impl_->receivers(lo, hi);
-  for (auto& r : rs) r.filters = opt.filters;
+  WorkCounters work;
+  for (auto& r : rs) {
+    r.filters = opt.filters;
+    r.work = &work;
+  }
   for (const auto& r : rs) impl_->integrate(r.frame, {r.ring}, x, invh, r.t, opt.keep_pieces, res.full, opt.filters);
 
   if (!yd) {
@@ -672,6 +693,7 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
     for (const auto& ph : photons)
       res.photons.push_back({visible(*yd, ph.p), visible(ph.ancestor, xd)});
   }
+  res.stats = {rs.size(), work.passes, work.candidates, work.shadows, work.arrangements, work.curves, work.edges};
   res.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

@@ -31,6 +31,17 @@ struct PhotonVisibility {
   bool ancestor_visible = false;  ///< x visible from the photon's ancestor
 };
 
+/// What one query cost the engine (vkd factor --stats): where the time of an exact query goes.
+struct ExactStats {
+  std::size_t receivers = 0;     ///< scene triangles whose part in B(x) has area
+  std::size_t passes = 0;        ///< (receiver, viewpoint) shadow computations that traversed the tree
+  std::size_t candidates = 0;    ///< occluder candidates the traversals returned
+  std::size_t shadows = 0;       ///< shadows kept (meeting the receiver's cover, not hiding it whole)
+  std::size_t arrangements = 0;  ///< receivers split by an arrangement of shadow edges
+  std::size_t curves = 0;        ///< segments inserted into those arrangements
+  std::size_t edges = 0;         ///< edges of those arrangements after insertion
+};
+
 struct ExactQueryResult {
   Domain full;                      ///< all scene surfaces clipped to B(x)
   std::optional<Domain> observer;   ///< D(y, x), when there is an observer
@@ -38,6 +49,7 @@ struct ExactQueryResult {
   std::optional<Domain> hidden;     ///< full minus D(y, x), when ExactOptions::hidden and there is an observer
   std::vector<PhotonVisibility> photons;
   std::vector<std::string> skipped; ///< stages that were provably unnecessary or not asked for
+  ExactStats stats;                 ///< counts of the work done
   double time_s = 0;
 };
 

@@ -31,9 +31,10 @@ struct FactorOptions {
   int threads = 0;                  // 0: TBB's default (all cores)
   bool timing = false;              // stochastic methods: add time_s (not reproducible)
   std::string shard;                // "I/N": only the queries k with k mod N == I (a part for vkd merge)
+  bool stats = false;               // exact: add each query's ExactStats
 };
 
-ojson exact_query_json(const ExactQueryResult& r, bool photons, int digits) {
+ojson exact_query_json(const ExactQueryResult& r, bool photons, int digits, bool stats) {
   ojson jq;
   jq["full"] = exact_number(r.full.factor, digits);
   if (r.observer) {
@@ -55,6 +56,11 @@ ojson exact_query_json(const ExactQueryResult& r, bool photons, int digits) {
       jq["photons"].push_back({{"observer_visible", p.observer_visible}, {"ancestor_visible", p.ancestor_visible}});
   }
   jq["skipped"] = r.skipped;
+  if (stats) {
+    const ExactStats& s = r.stats;
+    jq["stats"] = {{"receivers", s.receivers}, {"passes", s.passes}, {"candidates", s.candidates},
+                   {"shadows", s.shadows}, {"arrangements", s.arrangements}, {"curves", s.curves}, {"edges", s.edges}};
+  }
   jq["time_s"] = number17(r.time_s);
   return jq;
 }
@@ -86,7 +92,7 @@ int run_factor(const FactorOptions& o) {
     tbb::parallel_for(std::size_t(0), mine.size(), [&](std::size_t i) {
       const auto& q = c.queries[mine[i]];
       ExactQueryResult r = ref.query(c.kernel, q.x, c.observer, q.ancestors, q.photons, eo);
-      out[i] = exact_query_json(r, !q.photons.empty(), o.digits);
+      out[i] = exact_query_json(r, !q.photons.empty(), o.digits, o.stats);
     }, tbb::simple_partitioner());
     for (auto& jq : out) j["queries"].push_back(std::move(jq));
   } else if (method == FactorMethod::ClosedForm) {
@@ -140,7 +146,7 @@ int run_factor(const FactorOptions& o) {
               run_digest(case_digest(c), "factor",
                          {{"method", o.method}, {"digits", std::to_string(o.digits)}, {"sides", o.sides},
                           {"samples", std::to_string(o.samples)}, {"seed", std::to_string(o.seed)},
-                          {"timing", o.timing ? "1" : "0"}}),
+                          {"timing", o.timing ? "1" : "0"}, {"stats", o.stats ? "1" : "0"}}),
               mine);
   emit_json(j, o.out);
   return 0;
@@ -162,6 +168,7 @@ Command add_factor(CLI::App& app) {
   sub->add_option("--seed", o->seed, "random seed (default 0)");
   sub->add_option("--threads", o->threads, "worker threads (default: all cores); results do not depend on it")
       ->check(CLI::NonNegativeNumber);
+  sub->add_flag("--stats", o->stats, "exact: add each query's engine work counts (receivers, shadows, arrangements, ...)");
   sub->add_flag("--timing", o->timing, "stochastic methods: add time_s per query (not reproducible)");
   sub->add_option("--out", o->out, "write the JSON to this file (atomically) instead of stdout");
   sub->add_option("--shard", o->shard,
