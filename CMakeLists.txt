@@ -214,5 +214,7 @@ set_tests_properties(stiff_cli PROPERTIES TIMEOUT 900)
 
 # OpenMesh 9's property vectors, instantiated in the mesh reader, trip GCC 12's
 # -Wmaybe-uninitialized inside <bits/new_allocator.h> (a false positive in library code).
-set_source_files_properties(src/vkd/scene_io.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")   # clang (the fuzz tree) has no such warning
+  set_source_files_properties(src/vkd/scene_io.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
 vkd_warnings(vkd vkd_tests vkd_bench)  # the libraries get them from vkd_library()
