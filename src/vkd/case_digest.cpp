@@ -59,6 +59,12 @@ class Sha256 {
 
 }  // namespace
 
+std::string sha256_digest(const std::string& bytes) {
+  Sha256 h;
+  h.bytes(bytes.data(), bytes.size());
+  return h.hex();
+}
+
 std::string case_digest(const Case& c) {
   Sha256 h;
   h.tag(kExactContractVersion);

@@ -18,4 +18,7 @@ inline constexpr const char* kExactContractVersion = "vkd-exact-1";
 /// The case's path, note, warnings and expectations ("expect") do not enter.
 std::string case_digest(const Case& c);
 
+/// "sha256:" and 64 hex digits: SHA-256 (OpenSSL) of `bytes`.
+std::string sha256_digest(const std::string& bytes);
+
 }  // namespace vkd

@@ -1,12 +1,11 @@
 #include "vkd/shard.h"
 
-#include <openssl/evp.h>
-
 #include <algorithm>
 #include <charconv>
 #include <map>
 #include <set>
 
+#include "vkd/case_digest.h"  // sha256_digest
 #include "vkd/error.h"
 
 namespace vkd {
@@ -26,20 +25,6 @@ Shard parse_shard(const std::string& text, const std::string& what) {
   s.index = num(0, slash);
   s.count = num(slash + 1, text.size());
   if (s.count < 1 || s.index >= s.count) throw bad();
-  return s;
-}
-
-std::string sha256_digest(const std::string& bytes) {
-  unsigned char md[EVP_MAX_MD_SIZE];
-  unsigned int n = 0;
-  if (EVP_Digest(bytes.data(), bytes.size(), md, &n, EVP_sha256(), nullptr) != 1)
-    throw std::runtime_error("SHA-256 (OpenSSL) failed");
-  static const char* digits = "0123456789abcdef";
-  std::string s = "sha256:";
-  for (unsigned int i = 0; i < n; ++i) {
-    s += digits[md[i] >> 4];
-    s += digits[md[i] & 15];
-  }
   return s;
 }
 

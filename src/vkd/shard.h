@@ -23,9 +23,6 @@ struct Shard {
 /// and the text otherwise.
 Shard parse_shard(const std::string& text, const std::string& what);
 
-/// "sha256:" + SHA-256 of `bytes`.
-std::string sha256_digest(const std::string& bytes);
-
 /// The digest of one run's inputs: the case's digest (vkd/case_digest.h), the command and its
 /// output-determining options as (name, value) pairs, in the order given (not --threads, --out,
 /// --shard). Parts of one run carry the same run digest; `vkd merge` refuses others.

@@ -65,3 +65,8 @@ TEST_CASE("case_digest: any change of what determines the factors changes it") {
   }
   CHECK(case_digest(c) != d);
 }
+
+TEST_CASE("sha256_digest: the FIPS 180-2 test vectors") {
+  CHECK(sha256_digest("abc") == "sha256:ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  CHECK(sha256_digest("") == "sha256:e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+}

@@ -4,7 +4,10 @@ JUnit report as the recomputing check, on every repository case (genuine, pertur
 results); golden files that do not fit the case are refused (exit 2, one line naming the golden
 file, nothing written).
 Usage: golden_check_test.py PATH_TO_VKD SOURCE_DIR"""
-import glob, json, math, os, re, subprocess, sys, tempfile
+import json, math, os, re, subprocess, sys, tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from repo_cases import has_mesh, repository_cases  # noqa: E402
 
 vkd, src = sys.argv[1], sys.argv[2]
 tmp = tempfile.mkdtemp()
@@ -59,19 +62,9 @@ def scaled(results, fn):
     return out
 
 
-def has_mesh(case_path):
-    """False (and says so) for a case whose mesh file is not there (the shared scenes, outside the clone)."""
-    c = json.load(open(case_path))
-    f = c['scene'].get('file')
-    if f and not os.path.exists(os.path.join(os.path.dirname(case_path), f)):
-        print('skip %s: its mesh %s is not there' % (os.path.relpath(case_path, src), f))
-        return False
-    return True
-
-
-cases = sorted(glob.glob(os.path.join(src, 'cases', '*', 'case.json')) + glob.glob(os.path.join(src, 'cases', 'stiff', '*.json')))
+cases = repository_cases(src)
 check('repository cases found', len(cases) >= 30, str(len(cases)))
-cases = [c for c in cases if has_mesh(c)]
+cases = [c for c in cases if has_mesh(c, src)]
 for n, case in enumerate(cases):
     name = os.path.relpath(case, src)
     golden = path('golden%d.json' % n)

@@ -5,7 +5,10 @@ the other methods; estimate: every repository case, exact and Monte Carlo factor
 shards' folders together equal the unsharded folder). Bad merges are refused: exit 2, one line,
 nothing written.
 Usage: shard_merge_test.py PATH_TO_VKD SOURCE_DIR"""
-import filecmp, glob, json, os, random, re, subprocess, sys, tempfile
+import filecmp, json, os, random, re, subprocess, sys, tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from repo_cases import has_mesh, repository_cases  # noqa: E402
 
 vkd, src = sys.argv[1], sys.argv[2]
 tmp = tempfile.mkdtemp()
@@ -85,19 +88,9 @@ def sharded_equals(label, argv, shards=SHARDS, out_flag='--out'):
               next((k for k, (a, b) in enumerate(zip(got, want)) if a != b), min(len(got), len(want))))
 
 
-def has_mesh(case_path):
-    """False (and says so) for a case whose mesh file is not there (the shared scenes, outside the clone)."""
-    c = json.load(open(case_path))
-    f = c['scene'].get('file')
-    if f and not os.path.exists(os.path.join(os.path.dirname(case_path), f)):
-        print('skip %s: its mesh %s is not there' % (os.path.relpath(case_path, src), f))
-        return False
-    return True
-
-
 # --- factor: every repository and stiff case ---
-cases = [c for c in sorted(glob.glob(os.path.join(src, 'cases', '*', 'case.json'))) if has_mesh(c)]
-stiff = sorted(glob.glob(os.path.join(src, 'cases', 'stiff', '*.json')))
+cases = [c for c in repository_cases(src, stiff=False) if has_mesh(c, src)]
+stiff = [c for c in repository_cases(src) if c not in cases and '/stiff/' in c]
 for case in cases + stiff:
     name = os.path.relpath(case, src)
     aug, c = augmented(case, 8)
