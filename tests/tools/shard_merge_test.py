@@ -142,7 +142,7 @@ for case in cases:
     aug, c = augmented(case, 5)
     whole = path('dom_whole_' + re.sub(r'\W', '_', name))
     r = run('domains', aug, '--out', whole)
-    for n in (2, 3, 7):
+    for n in SHARDS:
         d = path('dom_%d_%s' % (n, re.sub(r'\W', '_', name)))
         lines = []
         ok = r.returncode == 0
