@@ -4,9 +4,11 @@
 #include <charconv>
 #include <map>
 #include <set>
+#include <stdexcept>
 
 #include "vkd/case_digest.h"  // sha256_digest
 #include "vkd/error.h"
+#include "vkd/json_lines.h"
 
 namespace vkd {
 
@@ -183,39 +185,31 @@ class RawSax {
   bool end_object() { return close(); }
   bool start_array(std::size_t) { return open(ojson::array()); }
   bool end_array() { return close(); }
-  bool parse_error(std::size_t pos, const std::string&, const nlohmann::detail::exception& e) {
-    error_pos_ = pos;
-    error_ = e.what();
-    return false;
+  // A syntax error leaves the parser as the exception nlohmann would have thrown (its byte offset
+  // names the line: json_syntax_error).
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) {
+    if (const auto* pe = dynamic_cast<const ojson::parse_error*>(&e)) throw *pe;
+    throw std::runtime_error(e.what());
   }
 
   ojson root;
-  std::size_t error_pos_ = 0;
-  std::string error_;
 
  private:
-  bool put(ojson v) {
-    if (stack_.empty()) {
-      root = std::move(v);
-    } else if (stack_.back()->is_array()) {
+  // Where the next value goes: the root, the end of the array on top, or the key just read.
+  ojson& place(ojson v) {
+    if (stack_.empty()) return root = std::move(v);
+    if (stack_.back()->is_array()) {
       stack_.back()->push_back(std::move(v));
-    } else {
-      (*stack_.back())[key_] = std::move(v);
+      return stack_.back()->back();
     }
+    return (*stack_.back())[key_] = std::move(v);
+  }
+  bool put(ojson v) {
+    place(std::move(v));
     return true;
   }
   bool open(ojson v) {
-    ojson* slot;
-    if (stack_.empty()) {
-      root = std::move(v);
-      slot = &root;
-    } else if (stack_.back()->is_array()) {
-      stack_.back()->push_back(std::move(v));
-      slot = &stack_.back()->back();
-    } else {
-      slot = &((*stack_.back())[key_] = std::move(v));
-    }
-    stack_.push_back(slot);
+    stack_.push_back(&place(std::move(v)));
     return true;
   }
   bool close() {
@@ -230,12 +224,10 @@ class RawSax {
 
 ojson parse_json_raw(const std::string& text, const std::string& path) {
   RawSax sax;
-  if (!ojson::sax_parse(text, &sax) || !sax.error_.empty()) {
-    long line = 1;
-    for (std::size_t i = 0; i + 1 < sax.error_pos_ && i < text.size(); ++i) line += text[i] == '\n';
-    std::string what = sax.error_.empty() ? "malformed JSON" : sax.error_;
-    auto p = what.find("syntax error");
-    throw input_error(path, line, "malformed JSON: " + (p == std::string::npos ? what : what.substr(p)));
+  try {
+    ojson::sax_parse(text, &sax);
+  } catch (const std::exception& e) {
+    throw json_syntax_error(path, text, e);
   }
   return std::move(sax.root);
 }

@@ -17,6 +17,13 @@ struct Shard {
   std::size_t index = 0, count = 0;
   bool sharded() const { return count > 0; }
   bool holds(std::size_t query) const { return !sharded() || query % count == index; }
+  /// The queries of a case of `queries` queries that this shard holds, in case order.
+  std::vector<std::size_t> select(std::size_t queries) const {
+    std::vector<std::size_t> mine;
+    for (std::size_t k = 0; k < queries; ++k)
+      if (holds(k)) mine.push_back(k);
+    return mine;
+  }
 };
 
 /// Parses "I/N" (decimal, 0 <= I < N, N >= 1). Throws InputError with `what` (e.g. the flag)

@@ -4,28 +4,14 @@ JUnit report as the recomputing check, on every repository case (genuine, pertur
 results); golden files that do not fit the case are refused (exit 2, one line naming the golden
 file, nothing written).
 Usage: golden_check_test.py PATH_TO_VKD SOURCE_DIR"""
-import json, math, os, re, subprocess, sys, tempfile
+import json, math, os, re, sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from repo_cases import has_mesh, repository_cases  # noqa: E402
+from cli_util import CliTest, has_mesh, repository_cases  # noqa: E402
 
 vkd, src = sys.argv[1], sys.argv[2]
-tmp = tempfile.mkdtemp()
-failures = []
-
-
-def check(name, cond, detail=''):
-    print(('ok   ' if cond else 'FAIL ') + name + ((': ' + detail) if detail and not cond else ''))
-    if not cond:
-        failures.append(name)
-
-
-def run(*args):
-    return subprocess.run([vkd] + [str(a) for a in args], capture_output=True, text=True, timeout=600)
-
-
-def path(name):
-    return os.path.join(tmp, name)
+T = CliTest(vkd)
+check, run, path = T.check, T.run, T.path
 
 
 def write_json(name, obj):
@@ -162,5 +148,4 @@ with open(broken, 'w') as f:
 refused('malformed golden file (line named)', base_case, res, broken, broken + ':2:')
 refused('missing golden file', base_case, res, path('nope.json'), 'cannot open')
 
-print('%d failed' % len(failures))
-sys.exit(1 if failures else 0)
+T.finish()

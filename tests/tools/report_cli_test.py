@@ -6,17 +6,14 @@ factor; exact's error is 0, float-split's is below 1e-12 on cases/occlusion (clo
 exactly in double), report.md has both rows, and the plot script draws the points, also when
 float-split failed on some or all queries of a case. Times are written, never asserted.
 Usage: report_cli_test.py PATH_TO_VKD SOURCE_DIR"""
-import csv, json, os, shutil, subprocess, sys, tempfile
+import csv, json, os, shutil, subprocess, sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cli_util import CliTest  # noqa: E402
 
 vkd, src = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
-tmp = tempfile.mkdtemp()
-failures = []
-
-
-def check(name, cond, detail=''):
-    print(('ok   ' if cond else 'FAIL ') + name + ((': ' + str(detail)) if detail and not cond else ''), flush=True)
-    if not cond:
-        failures.append(name)
+T = CliTest(vkd)
+check, tmp = T.check, T.tmp
 
 
 def is_png(path):
@@ -107,5 +104,4 @@ for what, bad_queries in (('one query', {0}), ('every query', None)):
           r.stderr[-600:])
 
 shutil.rmtree(tmp)
-print('%d failure(s)' % len(failures))
-sys.exit(1 if failures else 0)
+T.finish()

@@ -5,29 +5,15 @@ the other methods; estimate: every repository case, exact and Monte Carlo factor
 shards' folders together equal the unsharded folder). Bad merges are refused: exit 2, one line,
 nothing written.
 Usage: shard_merge_test.py PATH_TO_VKD SOURCE_DIR"""
-import filecmp, json, os, random, re, subprocess, sys, tempfile
+import filecmp, json, os, random, re, sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from repo_cases import has_mesh, repository_cases  # noqa: E402
+from cli_util import CliTest, has_mesh, repository_cases  # noqa: E402
 
 vkd, src = sys.argv[1], sys.argv[2]
-tmp = tempfile.mkdtemp()
-failures = []
+T = CliTest(vkd)
+check, run, path = T.check, T.run, T.path
 SHARDS = (1, 2, 3, 7)
-
-
-def check(name, cond, detail=''):
-    print(('ok   ' if cond else 'FAIL ') + name + ((': ' + detail) if detail and not cond else ''))
-    if not cond:
-        failures.append(name)
-
-
-def run(*args):
-    return subprocess.run([vkd] + [str(a) for a in args], capture_output=True, text=True, timeout=600)
-
-
-def path(name):
-    return os.path.join(tmp, name)
 
 
 def no_time(text):
@@ -221,5 +207,4 @@ check('--shard x is bad input (exit 2)', r.returncode == 2 and r.stdout == '', r
 r = run('domains', aug, '--out', path('dq'), '--shard', '0/2', '--query', '1')
 check('domains --shard with --query is bad input (exit 2)', r.returncode == 2, r.stderr)
 
-print('%d failed' % len(failures))
-sys.exit(1 if failures else 0)
+T.finish()

@@ -1,10 +1,8 @@
 // vkd check CASE.json RESULTS.json: a CI gate. Judges another renderer's factors (in the output
 // schema of `vkd factor`) against the exact ones. Exit 0: all pass; 1: some fail; 2: bad input.
 #include <chrono>
-#include <fstream>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "check/golden_reference.h"
 #include "check/result_check.h"
@@ -29,11 +27,7 @@ struct CheckCliOptions {
 };
 
 nlohmann::json load_json(const std::string& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw input_error(path, 0, "cannot open " + what + " file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+  const std::string text = read_file_bytes(path, what);
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {

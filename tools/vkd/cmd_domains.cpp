@@ -41,7 +41,7 @@ std::vector<LabelledPoint> query_points(const Case& c, const Query& q) {
 
 int run_domains(const DomainsOptions& o) {
   namespace fs = std::filesystem;
-  const Shard shard = o.shard.empty() ? Shard{} : parse_shard(o.shard, "--shard");
+  const Shard shard = shard_option(o.shard);
   if (shard.sharded() && o.query >= 0) throw InputError("--shard and --query: give one of them");
   Case c = load_case(o.case_path);
   print_warnings(c);
@@ -66,9 +66,8 @@ int run_domains(const DomainsOptions& o) {
   // The queries written: one (--query), a shard's (--shard I/N: k mod N == I; the shards of one
   // run write disjoint query folders and the same scene.vtp, so together, into one folder, they
   // write what the unsharded run writes), or all.
-  std::vector<std::size_t> mine;
-  for (std::size_t qi = 0; qi < c.queries.size(); ++qi)
-    if (o.query < 0 ? shard.holds(qi) : qi == std::size_t(o.query)) mine.push_back(qi);
+  const std::vector<std::size_t> mine =
+      o.query < 0 ? shard.select(c.queries.size()) : std::vector<std::size_t>{std::size_t(o.query)};
   const auto threads = thread_cap(o.threads);
   // Queries are computed in parallel, a batch at a time (their pieces are kept until written),
   // and written in order by this thread (the files do not depend on the number of threads).

@@ -32,7 +32,7 @@ int run_estimate(const EstimateOptions& o) {
   const CoplanarAncestors coplanar = parse_choice("--coplanar-ancestors", o.coplanar, kCoplanarAncestorsNames);
   const Normalization normalize = parse_choice("--normalize", o.normalize, kNormalizationNames);
   if (normalize != Normalization::Exact && o.samples < 1) throw InputError("--samples must be >= 1");
-  const Shard shard = o.shard.empty() ? Shard{} : parse_shard(o.shard, "--shard");
+  const Shard shard = shard_option(o.shard);
   Case c = load_case(o.case_path);
   print_warnings(c);
   std::vector<Stage> stages = parse_stages(o.stages);
@@ -51,9 +51,7 @@ int run_estimate(const EstimateOptions& o) {
   // on the thread); output, and the first error by query order, as a sequential run gives them.
   // The normalizer's random streams depend on the query's point, so a shard (the queries k with
   // k mod N == I) gives the same numbers as the whole run.
-  std::vector<std::size_t> mine;
-  for (std::size_t q = 0; q < c.queries.size(); ++q)
-    if (shard.holds(q)) mine.push_back(q);
+  const std::vector<std::size_t> mine = shard.select(c.queries.size());
   const std::size_t nq = mine.size();
   std::vector<PointEstimate> pes(nq);
   std::vector<std::string> errors(nq);

@@ -67,15 +67,13 @@ ojson exact_query_json(const ExactQueryResult& r, bool photons, int digits, bool
 
 int run_factor(const FactorOptions& o) {
   const FactorMethod method = parse_choice("--method", o.method, kFactorMethodNames);
-  const Shard shard = o.shard.empty() ? Shard{} : parse_shard(o.shard, "--shard");
+  const Shard shard = shard_option(o.shard);
   Case c = load_case(o.case_path);
   print_warnings(c);
   // The queries this run computes, in case order (all of them unless sharded). Stochastic
   // methods draw each query's random stream from its index in the case, so a shard gives the
   // same numbers as the whole run.
-  std::vector<std::size_t> mine;
-  for (std::size_t qi = 0; qi < c.queries.size(); ++qi)
-    if (shard.holds(qi)) mine.push_back(qi);
+  const std::vector<std::size_t> mine = shard.select(c.queries.size());
   ojson j;
   j["method"] = o.method;
   // What a golden file is checked against (vkd check --reference): the case's content.

@@ -12,6 +12,7 @@
 
 #include "vkd/case.h"
 #include "vkd/json_out.h"
+#include "vkd/shard.h"
 
 namespace vkd::cli {
 
@@ -29,6 +30,8 @@ std::function<void(long, long)> progress_bar();
 std::unique_ptr<tbb::global_control> thread_cap(int threads);
 /// Writes JSON to `out` atomically, or to stdout when `out` is empty.
 void emit_json(const ojson& j, const std::string& out);
+/// The --shard option: parse_shard(text), or no shard when the option was not given (empty).
+inline Shard shard_option(const std::string& text) { return text.empty() ? Shard{} : parse_shard(text, "--shard"); }
 /// The bytes of a file. Throws InputError naming it ("cannot open WHAT file") when unreadable.
 std::string read_file_bytes(const std::string& path, const std::string& what = "input");
 
