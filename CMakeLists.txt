@@ -75,7 +75,7 @@ target_compile_definitions(vkd_reference PRIVATE CGAL_USE_GMPXX=1)
 # --- fast estimators: Embree (src/fast/embree_scene.cpp only), no CGAL ------------------------
 vkd_library(src/fast SOURCES
   embree_scene.cpp surface_sampler.cpp visibility_integrand.cpp sample_table.cpp estimator.cpp mc.cpp
-  mc_stratified.cpp mc_cv.cpp occlusion_cull.cpp estimate_json.cpp float_split.cpp
+  mc_stratified.cpp mc_cv.cpp shadow_regions.cpp estimate_json.cpp float_split.cpp
   PUBLIC vkd_core TBB::tbb PRIVATE embree)
 
 # --- density estimation: exact visibility; factors exact or Monte Carlo (a Normalizer) -------

@@ -9,24 +9,13 @@
 #include <chrono>
 #include <cmath>
 
-#include "fast/counter_rng.h"
 #include "fast/estimator.h"
+#include "fast/rqmc.h"
 #include "fast/sample_table.h"
 
 namespace vkd::fast {
 
 namespace {
-
-double radical_inverse2(std::uint32_t i) {
-  i = (i << 16) | (i >> 16);
-  i = ((i & 0x00ff00ffu) << 8) | ((i & 0xff00ff00u) >> 8);
-  i = ((i & 0x0f0f0f0fu) << 4) | ((i & 0xf0f0f0f0u) >> 4);
-  i = ((i & 0x33333333u) << 2) | ((i & 0xccccccccu) >> 2);
-  i = ((i & 0x55555555u) << 1) | ((i & 0xaaaaaaaau) >> 1);
-  return double(i) * 0x1.0p-32;
-}
-
-double frac(double v) { return v - std::floor(v); }
 
 class McStratified : public Estimator {
  public:
@@ -44,9 +33,7 @@ class McStratified : public Estimator {
     const std::size_t R = std::min<std::size_t>(kReplicates, std::size_t(set.samples));
     const std::size_t n = std::size_t(set.samples) / R, M = f.factors();
     const SampleTable tab = evaluate_rows(f, sampler, R * n, [&](std::size_t row, double& u1, double& u2) {
-      const std::size_t r = row / n, i = row % n;
-      u1 = frac(double(i) / double(n) + uniform01(set.seed, q, 2, r));
-      u2 = frac(radical_inverse2(std::uint32_t(i)) + uniform01(set.seed, q, 3, r));
+      rotated_hammersley(n, row / n, row % n, set.seed, q, u1, u2);
     });
     const double A = sampler.area();
     QueryEstimate e = new_estimate(pieces, R * n);

@@ -56,6 +56,53 @@ struct SplitBudgetExceeded : std::runtime_error {
   SplitBudgetExceeded() : std::runtime_error("polygon splitting exceeded its piece budget") {}
 };
 
+/// Twice the signed area of a ring (projection coordinates; counter-clockwise positive).
+template <class T>
+T ring_area2(const std::vector<Pt2<T>>& r) {
+  T s(0);
+  for (std::size_t i = 0; i < r.size(); ++i) s += cross2(r[0], r[i], r[(i + 1) % r.size()]);
+  return s;
+}
+
+/// Counter-clockwise convex hull (Andrew's monotone chain), collinear points dropped; empty when
+/// fewer than 3 points are not collinear.
+template <class T>
+std::vector<Pt2<T>> convex_hull(std::vector<Pt2<T>> p) {
+  std::sort(p.begin(), p.end());
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return {};
+  std::vector<Pt2<T>> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && !(cross2(h[k - 2], h[k - 1], p[i]) > T(0))) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && !(cross2(h[k - 2], h[k - 1], p[i - 1]) > T(0))) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+/// Splits the convex polygon p along the edges of the convex ccw polygon s: the convex pieces of
+/// p outside s (positive area) are appended to `outside`, and p's part inside s is returned
+/// (fewer than 3 vertices when p and s do not overlap).
+template <class T>
+std::vector<Pt2<T>> split_convex(const std::vector<Pt2<T>>& p, const std::vector<Pt2<T>>& s,
+                                 std::vector<std::vector<Pt2<T>>>& outside) {
+  std::vector<Pt2<T>> rest = p;
+  for (std::size_t e = 0; e < s.size() && rest.size() >= 3; ++e) {
+    const Pt2<T>& a = s[e];
+    const Pt2<T>& b = s[(e + 1) % s.size()];
+    const std::array<T, 3> in = {-(b[1] - a[1]), b[0] - a[0], (b[1] - a[1]) * a[0] - (b[0] - a[0]) * a[1]};
+    std::vector<Pt2<T>> out = clip_halfplane(rest, {-in[0], -in[1], -in[2]});
+    if (out.size() >= 3 && ring_area2(out) > T(0)) outside.push_back(std::move(out));
+    rest = clip_halfplane(rest, in);
+  }
+  return rest;
+}
+
 template <class T>
 class SplitVisibility {
  public:
@@ -128,11 +175,7 @@ class SplitVisibility {
     T eval(const P3<T>& q) const { return dot3(n, sub3(q, o)); }
   };
 
-  static T area2(const std::vector<Pt2<T>>& r) {
-    T s(0);
-    for (std::size_t i = 0; i < r.size(); ++i) s += cross2(r[0], r[i], r[(i + 1) % r.size()]);
-    return s;
-  }
+  static T area2(const std::vector<Pt2<T>>& r) { return ring_area2(r); }
   std::array<P3<T>, 3> local(std::size_t t, const Vec3& x) const {
     std::array<P3<T>, 3> r;
     for (int v = 0; v < 3; ++v)
@@ -213,39 +256,12 @@ class SplitVisibility {
     return pieces;
   }
 
-  // Counter-clockwise convex hull (Andrew's monotone chain), collinear points dropped.
-  static std::vector<Pt2<T>> convex_hull(std::vector<Pt2<T>> p) {
-    std::sort(p.begin(), p.end());
-    p.erase(std::unique(p.begin(), p.end()), p.end());
-    if (p.size() < 3) return {};
-    std::vector<Pt2<T>> h(2 * p.size());
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      while (k >= 2 && !(cross2(h[k - 2], h[k - 1], p[i]) > T(0))) --k;
-      h[k++] = p[i];
-    }
-    for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-      while (k >= t && !(cross2(h[k - 2], h[k - 1], p[i - 1]) > T(0))) --k;
-      h[k++] = p[i - 1];
-    }
-    h.resize(k - 1);
-    return h;
-  }
-
-  // Convex pieces minus a convex ccw polygon: each piece is split along the polygon's edges.
+  // Convex pieces minus a convex ccw polygon, within the piece budget.
   std::vector<std::vector<Pt2<T>>> subtract(const std::vector<std::vector<Pt2<T>>>& pieces,
                                             const std::vector<Pt2<T>>& s) const {
     std::vector<std::vector<Pt2<T>>> out;
     for (const auto& p : pieces) {
-      std::vector<Pt2<T>> rest = p;
-      for (std::size_t e = 0; e < s.size() && rest.size() >= 3; ++e) {
-        const Pt2<T>& a = s[e];
-        const Pt2<T>& b = s[(e + 1) % s.size()];
-        const std::array<T, 3> in = {-(b[1] - a[1]), b[0] - a[0], (b[1] - a[1]) * a[0] - (b[0] - a[0]) * a[1]};
-        std::vector<Pt2<T>> outside = clip_halfplane(rest, {-in[0], -in[1], -in[2]});
-        if (outside.size() >= 3 && area2(outside) > T(0)) out.push_back(std::move(outside));
-        rest = clip_halfplane(rest, in);
-      }
+      split_convex(p, s, out);
       if (out.size() > max_pieces_) throw SplitBudgetExceeded();
     }
     return out;

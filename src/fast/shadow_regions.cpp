@@ -1,0 +1,195 @@
+#include "fast/shadow_regions.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "vkd/split_visibility.h"
+
+namespace vkd::fast {
+
+namespace {
+
+// Sutherland-Hodgman: keeps the part of the convex polygon `poly` where g >= 0 (g affine).
+template <class G>
+void clip_half_space(std::vector<Vec3>& poly, std::vector<Vec3>& tmp, const G& g) {
+  tmp.clear();
+  const std::size_t n = poly.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& a = poly[i];
+    const Vec3& b = poly[(i + 1) % n];
+    const double ga = g(a), gb = g(b);
+    if (ga >= 0) tmp.push_back(a);
+    if ((ga >= 0) != (gb >= 0)) tmp.push_back(a + (ga / (ga - gb)) * (b - a));
+  }
+  poly.swap(tmp);
+}
+
+double ring_area(const std::vector<Vec3>& r) {
+  Vec3 s{0, 0, 0};
+  for (std::size_t e = 1; e + 1 < r.size(); ++e) s = s + cross(r[e] - r[0], r[e + 1] - r[0]);
+  return 0.5 * std::sqrt(dot(s, s));
+}
+
+// The receiver R seen from v (local coordinates): its plane (unit normal n towards v, offset),
+// v's distance dv > 0 to it, the pyramid's side planes through v (inward normals) and the
+// bounding box of conv(v, R).
+struct Pyramid {
+  Vec3 n{0, 0, 0}, p0{0, 0, 0}, v{0, 0, 0}, lo{0, 0, 0}, hi{0, 0, 0};
+  double dv = 0;
+  std::vector<Vec3> side;
+};
+
+// R's plane normal N (any length) and v in local coordinates; false when v lies on R's plane.
+bool make_pyramid(const ClippedPiece& R, const Vec3& N, const Vec3& v, Pyramid& P) {
+  P.v = v;
+  P.p0 = R.ring3[0];
+  P.n = (1.0 / std::sqrt(dot(N, N))) * N;
+  P.dv = dot(P.n, v - P.p0);
+  if (P.dv < 0) P.n = -1.0 * P.n, P.dv = -P.dv;
+  if (!(P.dv > 0)) return false;
+  Vec3 c{0, 0, 0};
+  P.lo = P.hi = v;
+  for (const auto& q : R.ring3) {
+    c = c + (1.0 / double(R.ring3.size())) * q;
+    for (int m = 0; m < 3; ++m) P.lo[m] = std::min(P.lo[m], q[m]), P.hi[m] = std::max(P.hi[m], q[m]);
+  }
+  P.side.clear();
+  for (std::size_t e = 0; e < R.ring3.size(); ++e) {
+    Vec3 m = cross(R.ring3[e] - v, R.ring3[(e + 1) % R.ring3.size()] - v);
+    if (dot(m, m) == 0) continue;
+    if (dot(m, c - v) < 0) m = -1.0 * m;
+    P.side.push_back(m);
+  }
+  return true;
+}
+
+enum class Shadow { None, Polygon, Whole };
+
+// The shadow of the occluder T (local coordinates) on R seen from P.v, into `poly`.
+Shadow shadow_of(const Triangle& T, const Pyramid& P, std::vector<Vec3>& poly, std::vector<Vec3>& tmp) {
+  for (int m = 0; m < 3; ++m) {
+    const double a = std::min({T[0][m], T[1][m], T[2][m]}), b = std::max({T[0][m], T[1][m], T[2][m]});
+    if (b < P.lo[m] || a > P.hi[m]) return Shadow::None;
+  }
+  if (dot(cross(T[1] - T[0], T[2] - T[0]), P.v - T[0]) == 0) return Shadow::None;  // v in its plane: never blocks
+  double dmax = -HUGE_VAL;
+  for (const auto& q : T) dmax = std::max(dmax, dot(P.n, q - P.p0));
+  if (!(dmax > 0)) return Shadow::None;  // on or behind the receiver's plane
+  for (const auto& m : P.side) {
+    bool out = true;
+    for (const auto& q : T) out = out && dot(m, q - P.v) < 0;
+    if (out) return Shadow::None;
+  }
+  poly.assign(T.begin(), T.end());
+  clip_half_space(poly, tmp, [&](const Vec3& q) { return dot(P.n, q - P.p0); });
+  for (const auto& m : P.side) {
+    if (poly.size() < 3) return Shadow::None;
+    clip_half_space(poly, tmp, [&](const Vec3& q) { return dot(m, q - P.v); });
+  }
+  if (poly.size() < 3) return Shadow::None;
+  for (auto& q : poly) {
+    const double gap = P.dv - dot(P.n, q - P.p0);  // q's distance below v's level
+    if (!(gap > 1e-9 * P.dv)) return Shadow::Whole;
+    q = P.v + (P.dv / gap) * (q - P.v);
+  }
+  return ring_area(poly) > 0 ? Shadow::Polygon : Shadow::None;
+}
+
+}  // namespace
+
+std::vector<PieceShadows> piece_shadows(const FastScene& s, const std::vector<ClippedPiece>& pieces, const KernelBox& k,
+                                        const Vec3& x, const std::vector<Vec3>& views, std::size_t budget,
+                                        std::size_t max_per_piece) {
+  const std::size_t np = pieces.size();
+  std::vector<PieceShadows> per(np);
+  std::vector<Vec3> poly, tmp;
+  Pyramid P;
+  for (std::size_t w = 0; w < views.size(); ++w) {
+    const Vec3& view = views[w];
+    Vec3 lo = x - k.h, hi = x + k.h;
+    for (int m = 0; m < 3; ++m) lo[m] = std::min(lo[m], view[m]), hi[m] = std::max(hi[m], view[m]);
+    const std::vector<std::size_t> cand = s.rays.triangles_near_box(lo, hi);
+    const Vec3 v = view - x;
+    std::vector<Triangle> local;
+    if (cand.size() <= budget)
+      for (std::size_t t : cand) {
+        const Triangle& T = s.triangles[t];
+        local.push_back({T[0] - x, T[1] - x, T[2] - x});
+      }
+    for (std::size_t i = 0; i < np; ++i) {
+      if (per[i].whole) continue;
+      const Triangle& RT = s.triangles[pieces[i].triangle];
+      const Vec3 N = cross(RT[1] - RT[0], RT[2] - RT[0]);
+      // Seen edge-on (the integrand's test, on the scene coordinates): nothing visible from v,
+      // nor, for an ancestor, from the observer.
+      if (dot(N, views[0] - RT[0]) == 0 || dot(N, view - RT[0]) == 0 || !make_pyramid(pieces[i], N, v, P)) continue;
+      if (cand.size() > budget) {
+        per[i].whole = true;
+        continue;
+      }
+      for (std::size_t c = 0; c < cand.size() && !per[i].whole; ++c) {
+        if (cand[c] == pieces[i].triangle) continue;
+        const Shadow sh = shadow_of(local[c], P, poly, tmp);
+        if (sh == Shadow::Whole || (sh == Shadow::Polygon && per[i].rings.size() >= max_per_piece)) {
+          per[i].whole = true;
+        } else if (sh == Shadow::Polygon) {
+          per[i].rings.push_back(poly);
+          per[i].view.push_back(std::uint32_t(w));
+        }
+      }
+    }
+  }
+  for (auto& p : per)
+    if (p.whole) p.rings.clear(), p.view.clear();
+  return per;
+}
+
+bool shadow_overlay(const ClippedPiece& piece, const PieceShadows& sh, std::vector<ShadowFragment>& out,
+                    std::size_t budget) {
+  out.clear();
+  std::vector<std::vector<Pt2<double>>> pieces_out;
+  for (std::size_t r = 0; r < sh.rings.size(); ++r) {
+    std::vector<Pt2<double>> S;
+    for (const auto& q : sh.rings[r]) S.push_back(piece.frame.project(q));
+    S = convex_hull(std::move(S));  // rounded projections of a convex polygon may not be convex
+    if (S.size() < 3) continue;
+    const std::uint32_t w = sh.view[r];
+    // Each fragment is split along S's edges: its part inside S gains the view w (unless it has
+    // it already: then it is kept whole); S loses every fragment, and what is left is new.
+    std::vector<ShadowFragment> next;
+    std::vector<std::vector<Pt2<double>>> rest = {S}, rest_next;
+    for (auto& F : out) {
+      pieces_out.clear();
+      std::vector<Pt2<double>> inside = split_convex(F.ring, S, pieces_out);
+      const bool overlap = inside.size() >= 3 && ring_area2(inside) > 0;
+      if (overlap) {  // S's parts still uncovered lose F (those that overlap it)
+        rest_next.clear();
+        for (auto& R : rest) {
+          std::vector<std::vector<Pt2<double>>> scratch;
+          const std::vector<Pt2<double>> common = split_convex(R, F.ring, scratch);
+          if (common.size() >= 3 && ring_area2(common) > 0)
+            for (auto& o : scratch) rest_next.push_back(std::move(o));
+          else
+            rest_next.push_back(std::move(R));
+        }
+        rest.swap(rest_next);
+      }
+      if (!overlap || std::binary_search(F.views.begin(), F.views.end(), w)) {
+        next.push_back(std::move(F));
+      } else {
+        for (auto& o : pieces_out) next.push_back({std::move(o), F.views});
+        std::vector<std::uint32_t> v = F.views;
+        v.insert(std::upper_bound(v.begin(), v.end(), w), w);
+        next.push_back({std::move(inside), std::move(v)});
+      }
+      if (next.size() + rest.size() > budget) return false;
+    }
+    for (auto& R : rest) next.push_back({std::move(R), {w}});
+    out.swap(next);
+    if (out.size() > budget) return false;
+  }
+  return true;
+}
+
+
+}  // namespace vkd::fast
