@@ -46,10 +46,17 @@ void occlusion_filter(const RTCFilterFunctionNArguments* args) {
   }
 }
 
-bool collect_primitive(RTCPointQueryFunctionArguments* args) {
-  static_cast<std::vector<std::size_t>*>(args->userPtr)->push_back(args->primID);
-  return false;  // the query ball is not changed
+struct Collect {
+  std::vector<std::size_t>* out;
+  std::size_t max;
+};
 
+bool collect_primitive(RTCPointQueryFunctionArguments* args) {
+  Collect& c = *static_cast<Collect*>(args->userPtr);
+  c.out->push_back(args->primID);
+  if (c.out->size() <= c.max) return false;  // the query ball is not changed
+  args->query->radius = 0;  // more than max: shrink the ball to its centre, ending the search
+  return true;
 }
 
 // Closest-hit filter: only the excluded primitive is rejected.
@@ -146,7 +153,7 @@ EmbreeScene::~EmbreeScene() {
   if (impl_->device) rtcReleaseDevice(impl_->device);
 }
 
-std::vector<std::size_t> EmbreeScene::triangles_near_box(const Vec3& lo, const Vec3& hi) const {
+std::vector<std::size_t> EmbreeScene::triangles_near_box(const Vec3& lo, const Vec3& hi, std::size_t max_count) const {
   std::vector<std::size_t> out;
   if (impl_->tris.empty()) return out;
   RTCPointQuery q;
@@ -160,7 +167,9 @@ std::vector<std::size_t> EmbreeScene::triangles_near_box(const Vec3& lo, const V
   q.radius = float(0.5 * std::sqrt(dot(d, d)) * (1 + 1e-5) + 1e-5 * far + 1e-30);
   RTCPointQueryContext ctx;
   rtcInitPointQueryContext(&ctx);
-  rtcPointQuery(impl_->scene, &q, &ctx, collect_primitive, &out);
+  Collect col{&out, max_count};
+  rtcPointQuery(impl_->scene, &q, &ctx, collect_primitive, &col);
+  if (out.size() > max_count) return std::vector<std::size_t>(max_count + 1, kNone);
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;

@@ -44,7 +44,10 @@ class EmbreeScene {
 
   /// Indices (ascending) of a superset of the triangles meeting the box lo..hi: Embree point
   /// query on a ball around the box, enlarged for float rounding; callers reject exactly after.
-  std::vector<std::size_t> triangles_near_box(const Vec3& lo, const Vec3& hi) const;
+  /// When more than `max_count` are found the search stops and the result is max_count + 1
+  /// entries kNone (a count, not indices: "too many").
+  std::vector<std::size_t> triangles_near_box(const Vec3& lo, const Vec3& hi,
+                                              std::size_t max_count = std::numeric_limits<std::size_t>::max()) const;
   /// A closest hit: the ray parameter t (direction as given, not normalized), the triangle and the
   /// hit point recomputed in double on the double triangle's plane (Embree's float t only picks
   /// the triangle).

@@ -1,25 +1,25 @@
-// mc-cv: control variates from closed forms, and stratified samples where occlusion can happen.
-// For factor f (observer, or ancestor j: visibility from y and a_j),
-//   F_f = C_f - D_f,   D_f = integral over the pieces of K (E_f - V_f),
-// C_f the closed-form factor of the pieces not seen edge-on (E_f = 1 there, else 0), V_f the
-// point-to-point visibility (Embree rays). K (E_f - V_f) is zero outside the shadows of the
-// candidate occluders (shadow_regions.h). Each piece's shadows, from every view, are overlaid in
-// double precision into disjoint convex fragments labelled by the views they hide from; a
-// fragment is hidden for f when f's views meet its label, so the second control is
-//   G_f = sum of the closed-form K integrals of the fragments hidden for f,
-// and D_f = G_f + integral over the fragments of K (E_f - V_f - H_f), H_f = 1 on the fragments
-// hidden for f. Pieces whose shadows are not computed (too many, or cast from near the apex)
-// are sampled whole, with H_f = 0 there (the residual is the occluded part itself). That last
-// integral over the sampled regions (area A) is estimated by randomized QMC: R = 16 replicates
-// of a rotated Hammersley set (rqmc.h) through the area-preserving map; estimate and stderr from
-// the replicate means (R - 1 degrees of freedom). Unbiased for Embree's visibility whatever the
-// fragments' rounding: the controls are integrals of known functions, and the samples correct
-// wherever the rays disagree with them. Where they agree at every sample (the fragments are exact
-// up to rounding, so almost always), the residual is 0 and so is the stderr: then the estimate is
-// the closed forms, whose error is double rounding in the fragments (about 1e-15 relative on
-// ordinary geometry; more where shadows are cast at grazing angles), which the stderr does not
-// include. Without an observer, or where nothing can occlude, nothing is sampled. `full` is
-// closed form; areas the same with K = 1.
+// mc-cv: closed forms as control variates, and stratified samples where occlusion is possible.
+// For factor f (observer, or ancestor j: visibility from y and a_j) on the pieces of B(x),
+//   F_f = sum over regions of the integral of K Vis_f  +  integral of K (V_f - Vis_f),
+// V_f the point-to-point visibility (Embree rays) and Vis_f a guess of it whose integral is
+// known in closed form. The candidate occluders' shadows (shadow_regions.h: every view's, on
+// every piece, in double precision) cut each shadowed piece into disjoint convex fragments
+// labelled by the views they are hidden from: Vis_f = 1 on a fragment whose label misses f's
+// views, 0 on one it meets (hidden); Vis_f = E_f (1 unless the piece is seen edge-on) on a piece
+// without shadows. Pieces whose shadows are not computed (too many candidates or shadows, cast
+// from near the apex, too many fragments) are "whole": Vis_f = E_f there too. The second
+// integral is zero outside the shadows (up to rounding), so only the hidden fragments and the
+// whole pieces (area A) are sampled: randomized QMC, R = 16 replicates of a rotated Hammersley
+// set (rqmc.h) through the area-preserving map, estimate and stderr from the replicate means
+// (R - 1 degrees of freedom). On a whole piece the residual is K (V_f - E_f), the occluded part.
+// Unbiased for Embree's visibility whatever the fragments' rounding: the controls are integrals
+// of known functions and the samples correct them wherever the rays disagree. Where the rays
+// agree at every sample (the fragments are exact up to rounding, so almost always), the residual
+// and the stderr are 0 and the estimate is the closed forms: its error is double rounding (about
+// 1e-15 relative on ordinary geometry; more at grazing angles), not counted in the stderr. The
+// visible fragments are summed directly (no difference of large closed forms: a factor much
+// smaller than its box's keeps its relative accuracy). Without an observer nothing is sampled;
+// `full` is closed form; areas the same with K = 1.
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -30,17 +30,46 @@
 #include "fast/rqmc.h"
 #include "fast/sample_table.h"
 #include "fast/shadow_regions.h"
+#include "vkd/closed_form_fast.h"
 #include "vkd/piece_finish.h"
 
 namespace vkd::fast {
 
 namespace {
 
+// The closed form (factor, area) of a convex fragment of piece P (its frame's projection
+// coordinates): the fast closed form (closed_form_fast.h, proved to 2^-44 relative, also near the
+// box's faces where K is tiny) on each fan triangle, lifted to local coordinates (x = 0 then);
+// the plain double ring integral where that does not answer.
+PieceValues<double> fragment_closed_form(const ClippedPiece& P, const std::vector<Pt2<double>>& ring, const KernelBox& k) {
+  PieceValues<double> out{0, 0};
+  const Vec3 origin{0, 0, 0}, a = P.frame.lift(ring[0]);
+  for (std::size_t e = 1; e + 1 < ring.size(); ++e) {
+    const Triangle t{a, P.frame.lift(ring[e]), P.frame.lift(ring[e + 1])};
+    double f = 0, ar = 0;
+    const FastPiece r = fast_closed_form_piece(t, k, origin, f, ar);
+    if (r == FastPiece::Undecided) {
+      RingIntegral<double> ri;
+      auto to_u = [&](const Pt2<double>& p) {
+        const auto L = P.frame.lift(p);
+        return std::array<double, 3>{L[0] / k.h[0], L[1] / k.h[1], L[2] / k.h[2]};
+      };
+      add_ring(ri, {ring[0], ring[e], ring[e + 1]}, ring[0], to_u);
+      const PieceValues<double> v = finish_piece(ri, area_element(P.frame));
+      f = v.factor, ar = v.area;
+    }
+    out.factor += f;
+    out.area += ar;
+  }
+  return out;
+}
+
 // A sampled region: a fragment of a piece (hidden for the factors its views meet) or a whole piece.
 struct Region {
   std::size_t piece = 0;
   bool fragment = false;
   std::vector<std::uint32_t> views;
+  bool sliver = false;  ///< a fragment below 1e-13 of its piece's area: taken as hidden for every factor
 };
 
 class McCv : public Estimator {
@@ -72,47 +101,56 @@ class McCv : public Estimator {
     auto E = [&](std::size_t piece, std::size_t col) {
       return !edge_on[piece * nv] && (col == 1 || !edge_on[piece * nv + col - 1]);
     };
-    auto hidden = [&](const Region& r, std::size_t col) {  // H_f on a region
+    auto hidden = [&](const Region& r, std::size_t col) {  // a fragment hidden for factor col
       if (!r.fragment || !E(r.piece, col)) return false;
-      return std::binary_search(r.views.begin(), r.views.end(), 0u) ||
+      return r.sliver || std::binary_search(r.views.begin(), r.views.end(), 0u) ||
              (col > 1 && std::binary_search(r.views.begin(), r.views.end(), std::uint32_t(col - 1)));
     };
-    // The regions, and the fragments' closed forms (G_f and its area).
+    // The closed forms (Vis_f: `known`, its area `known_area`), and the sampled regions.
     std::vector<Region> regions;
     std::vector<ClippedPiece> rings;  // the regions as pieces for the sampler (ring3 only)
-    std::vector<double> G(M, 0.0), G_area(M, 0.0);
-    if (M > 1) {
-      const std::vector<PieceShadows> shadows = piece_shadows(s, pieces, k, x, views);
-      std::vector<ShadowFragment> frags;
-      for (std::size_t i = 0; i < pieces.size(); ++i) {
-        const ClippedPiece& P = pieces[i];
-        bool whole = shadows[i].whole;
-        if (!whole && !shadows[i].rings.empty()) whole = !shadow_overlay(P, shadows[i], frags);
-        if (whole) {
-          regions.push_back({i, false, {}});
-          ClippedPiece c;
-          c.ring3 = P.ring3;
-          rings.push_back(std::move(c));
-          continue;
+    std::vector<double> known(M, 0.0), known_area(M, 0.0);
+    auto add_region = [&](Region r, std::vector<Vec3> ring3) {
+      ClippedPiece c;
+      c.ring3 = std::move(ring3);
+      rings.push_back(std::move(c));
+      regions.push_back(std::move(r));
+    };
+    const std::vector<PieceShadows> shadows =
+        M > 1 ? piece_shadows(s, pieces, k, x, views) : std::vector<PieceShadows>(pieces.size());
+    std::vector<ShadowFragment> frags;
+    for (std::size_t i = 0; i < pieces.size() && M > 1; ++i) {
+      const ClippedPiece& P = pieces[i];
+      const bool whole = shadows[i].whole || (!shadows[i].rings.empty() && !shadow_overlay(P, shadows[i], frags));
+      if (whole || shadows[i].rings.empty()) {  // Vis_f = E_f
+        for (std::size_t col = 1; col < M; ++col)
+          if (E(i, col)) known[col] += P.factor, known_area[col] += P.area;
+        if (whole) add_region({i, false, {}}, P.ring3);
+        continue;
+      }
+      for (auto& fr : frags) {
+        Region r{i, true, std::move(fr.views)};
+        bool any_hidden = false;
+        PieceValues<double> pv{0, 0};
+        const double sliver = 1e-13 * P.area;
+        for (std::size_t col = 1; col < M; ++col) {
+          if (!E(i, col)) continue;
+          if (hidden(r, col)) {
+            any_hidden = true;
+            continue;
+          }
+          if (pv.area == 0) pv = fragment_closed_form(P, fr.ring, k);
+          if (pv.area < sliver) {  // a gap between adjacent shadows, by rounding: taken as hidden
+            r.sliver = true;
+            any_hidden = true;
+            continue;
+          }
+          known[col] += pv.factor, known_area[col] += pv.area;
         }
-        if (shadows[i].rings.empty()) continue;
-        auto to_u = [&](const Pt2<double>& p) {
-          const auto L = P.frame.lift(p);
-          return std::array<double, 3>{L[0] / k.h[0], L[1] / k.h[1], L[2] / k.h[2]};
-        };
-        const double elem = area_element(P.frame);
-        for (auto& fr : frags) {
-          RingIntegral<double> ri;
-          add_ring(ri, fr.ring, fr.ring[0], to_u);
-          const PieceValues<double> pv = finish_piece(ri, elem);
-          Region r{i, true, std::move(fr.views)};
-          for (std::size_t col = 1; col < M; ++col)
-            if (hidden(r, col)) G[col] += pv.factor, G_area[col] += pv.area;
-          ClippedPiece c;
-          for (const auto& p : fr.ring) c.ring3.push_back(P.frame.lift(p));
-          rings.push_back(std::move(c));
-          regions.push_back(std::move(r));
-        }
+        if (!any_hidden) continue;  // seen by every factor that holds area here: not sampled
+        std::vector<Vec3> ring3;
+        for (const auto& p : fr.ring) ring3.push_back(P.frame.lift(p));
+        add_region(std::move(r), std::move(ring3));
       }
     }
     const SurfaceSampler sampler(rings);
@@ -135,15 +173,17 @@ class McCv : public Estimator {
         out[W] = double(region);
       }
     });
-    // The residual's integral over the regions, K (E_f - V_f - H_f) (kernel) or E_f - V_f - H_f.
+    // The residual's integral over the regions: K (V_f - Vis_f) (kernel) or V_f - Vis_f; Vis_f
+    // is 0 on a hidden fragment, E_f on a whole piece (and 1 on a sampled fragment that f sees:
+    // one hidden for another factor only).
     auto residual = [&](std::size_t col, bool kernel) {
       return scaled_mean(A, R, [&](std::size_t r) {
         double sum = 0;
         for (std::size_t i = r * n; i < (r + 1) * n; ++i) {
           const double* row = &tab[i * RW];
           const Region& reg = regions[std::size_t(row[W])];
-          const double H = hidden(reg, col) ? 1.0 : 0.0;
-          sum += kernel ? row[2 * M + col] - row[col] - H * row[0] : double(E(reg.piece, col)) - row[M + col] - H;
+          const bool vis = E(reg.piece, col) && !hidden(reg, col);
+          sum += kernel ? row[col] - (vis ? row[2 * M + col] : 0.0) : row[M + col] - (vis ? 1.0 : 0.0);
         }
         return sum / double(n);
       });
@@ -152,14 +192,11 @@ class McCv : public Estimator {
     e.full = {f.unoccluded(0), 0.0};
     auto value = [&](std::size_t col) {
       const Value d = rows ? residual(col, true) : Value{};
-      return Value{f.unoccluded(col) - G[col] - d.value, d.stderr_};
+      return Value{known[col] + d.value, d.stderr_};
     };
     auto area = [&](std::size_t table_col) {  // the integrand's column M + f of factor f
       const std::size_t col = table_col - M;
-      double a = 0;
-      for (std::size_t i = 0; i < pieces.size(); ++i)
-        if (E(i, col)) a += pieces[i].area;
-      return a - G_area[col] - (rows ? residual(col, false).value : 0.0);
+      return known_area[col] + (rows ? residual(col, false).value : 0.0);
     };
     finish_estimate(e, M, value, area, t0);
     return e;

@@ -99,7 +99,7 @@ Shadow shadow_of(const Triangle& T, const Pyramid& P, std::vector<Vec3>& poly, s
 
 std::vector<PieceShadows> piece_shadows(const FastScene& s, const std::vector<ClippedPiece>& pieces, const KernelBox& k,
                                         const Vec3& x, const std::vector<Vec3>& views, std::size_t budget,
-                                        std::size_t max_per_piece) {
+                                        std::size_t max_pairs, std::size_t max_per_piece) {
   const std::size_t np = pieces.size();
   std::vector<PieceShadows> per(np);
   std::vector<Vec3> poly, tmp;
@@ -108,10 +108,11 @@ std::vector<PieceShadows> piece_shadows(const FastScene& s, const std::vector<Cl
     const Vec3& view = views[w];
     Vec3 lo = x - k.h, hi = x + k.h;
     for (int m = 0; m < 3; ++m) lo[m] = std::min(lo[m], view[m]), hi[m] = std::max(hi[m], view[m]);
-    const std::vector<std::size_t> cand = s.rays.triangles_near_box(lo, hi);
+    const std::size_t limit = std::min(budget, max_pairs / std::max<std::size_t>(1, np));
+    const std::vector<std::size_t> cand = s.rays.triangles_near_box(lo, hi, limit);
     const Vec3 v = view - x;
     std::vector<Triangle> local;
-    if (cand.size() <= budget)
+    if (cand.size() <= limit)
       for (std::size_t t : cand) {
         const Triangle& T = s.triangles[t];
         local.push_back({T[0] - x, T[1] - x, T[2] - x});
@@ -123,7 +124,7 @@ std::vector<PieceShadows> piece_shadows(const FastScene& s, const std::vector<Cl
       // Seen edge-on (the integrand's test, on the scene coordinates): nothing visible from v,
       // nor, for an ancestor, from the observer.
       if (dot(N, views[0] - RT[0]) == 0 || dot(N, view - RT[0]) == 0 || !make_pyramid(pieces[i], N, v, P)) continue;
-      if (cand.size() > budget) {
+      if (cand.size() > limit) {
         per[i].whole = true;
         continue;
       }
@@ -144,52 +145,70 @@ std::vector<PieceShadows> piece_shadows(const FastScene& s, const std::vector<Cl
   return per;
 }
 
+namespace {
+struct Box2 {
+  double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL};
+};
+Box2 bounds(const std::vector<Pt2<double>>& r) {
+  Box2 b;
+  for (const auto& p : r)
+    for (int m = 0; m < 2; ++m) b.lo[m] = std::min(b.lo[m], p[m]), b.hi[m] = std::max(b.hi[m], p[m]);
+  return b;
+}
+bool apart(const Box2& a, const Box2& b) {
+  return a.hi[0] < b.lo[0] || b.hi[0] < a.lo[0] || a.hi[1] < b.lo[1] || b.hi[1] < a.lo[1];
+}
+}  // namespace
+
 bool shadow_overlay(const ClippedPiece& piece, const PieceShadows& sh, std::vector<ShadowFragment>& out,
-                    std::size_t budget) {
-  out.clear();
-  std::vector<std::vector<Pt2<double>>> pieces_out;
+                    std::size_t budget, std::size_t max_splits) {
+  std::size_t splits = 0;
+  out.assign(1, ShadowFragment{piece.ring, {}});
+  std::vector<Box2> box{bounds(piece.ring)}, next_box;
+  std::vector<ShadowFragment> next;
+  std::vector<std::vector<Pt2<double>>> outside;
   for (std::size_t r = 0; r < sh.rings.size(); ++r) {
     std::vector<Pt2<double>> S;
     for (const auto& q : sh.rings[r]) S.push_back(piece.frame.project(q));
     S = convex_hull(std::move(S));  // rounded projections of a convex polygon may not be convex
     if (S.size() < 3) continue;
+    // Within the piece: exact shadows are, rounded ones (thin pieces' side planes) may not be.
+    outside.clear();
+    S = split_convex(S, piece.ring, outside);
+    if (S.size() < 3 || !(ring_area2(S) > 0)) continue;
+    const Box2 bs = bounds(S);
     const std::uint32_t w = sh.view[r];
-    // Each fragment is split along S's edges: its part inside S gains the view w (unless it has
-    // it already: then it is kept whole); S loses every fragment, and what is left is new.
-    std::vector<ShadowFragment> next;
-    std::vector<std::vector<Pt2<double>>> rest = {S}, rest_next;
-    for (auto& F : out) {
-      pieces_out.clear();
-      std::vector<Pt2<double>> inside = split_convex(F.ring, S, pieces_out);
-      const bool overlap = inside.size() >= 3 && ring_area2(inside) > 0;
-      if (overlap) {  // S's parts still uncovered lose F (those that overlap it)
-        rest_next.clear();
-        for (auto& R : rest) {
-          std::vector<std::vector<Pt2<double>>> scratch;
-          const std::vector<Pt2<double>> common = split_convex(R, F.ring, scratch);
-          if (common.size() >= 3 && ring_area2(common) > 0)
-            for (auto& o : scratch) rest_next.push_back(std::move(o));
-          else
-            rest_next.push_back(std::move(R));
-        }
-        rest.swap(rest_next);
+    // Each fragment that S overlaps (and that does not have w yet) is split along S's edges: its
+    // part inside S gains the view w, its parts outside keep their label.
+    next.clear();
+    next_box.clear();
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      ShadowFragment& F = out[i];
+      std::vector<Pt2<double>> inside;
+      if (!apart(box[i], bs) && !std::binary_search(F.views.begin(), F.views.end(), w)) {
+        if (++splits > max_splits) return false;
+        outside.clear();
+        inside = split_convex(F.ring, S, outside);
       }
-      if (!overlap || std::binary_search(F.views.begin(), F.views.end(), w)) {
+      if (inside.size() < 3 || !(ring_area2(inside) > 0)) {
         next.push_back(std::move(F));
-      } else {
-        for (auto& o : pieces_out) next.push_back({std::move(o), F.views});
-        std::vector<std::uint32_t> v = F.views;
-        v.insert(std::upper_bound(v.begin(), v.end(), w), w);
-        next.push_back({std::move(inside), std::move(v)});
+        next_box.push_back(box[i]);
+        continue;
       }
-      if (next.size() + rest.size() > budget) return false;
+      for (auto& o : outside) {
+        next_box.push_back(bounds(o));
+        next.push_back({std::move(o), F.views});
+      }
+      std::vector<std::uint32_t> v = F.views;
+      v.insert(std::upper_bound(v.begin(), v.end(), w), w);
+      next_box.push_back(bounds(inside));
+      next.push_back({std::move(inside), std::move(v)});
+      if (next.size() + (out.size() - i - 1) > budget) return false;
     }
-    for (auto& R : rest) next.push_back({std::move(R), {w}});
     out.swap(next);
-    if (out.size() > budget) return false;
+    box.swap(next_box);
   }
   return true;
 }
-
 
 }  // namespace vkd::fast

@@ -25,7 +25,8 @@ struct PieceShadows {
 /// ancestors). Ancestors cast nothing on a piece seen edge-on from views[0] (no factor holds area
 /// there), and no view casts on a piece it sees edge-on (the integrand's test: v in the plane of
 /// the piece's scene triangle). A piece is `whole` when a view has more than `budget` candidate
-/// triangles near conv(v, B(x)), when an occluder reaches within 1e-9 (relative) of v's level
+/// triangles near conv(v, B(x)), or more than `max_pairs` / (number of pieces) (the work is
+/// pieces x candidates; the candidate search stops there), when an occluder reaches within 1e-9 (relative) of v's level
 /// above the piece's plane (a shadow projected from near the apex), or when it collects more than
 /// `max_per_piece` shadows.
 ///
@@ -36,19 +37,22 @@ struct PieceShadows {
 /// an occluder within rounding of the piece's plane may be dropped (its true shadow is a sliver).
 std::vector<PieceShadows> piece_shadows(const FastScene& s, const std::vector<ClippedPiece>& pieces, const KernelBox& k,
                                         const Vec3& x, const std::vector<Vec3>& views, std::size_t budget = 4096,
-                                        std::size_t max_per_piece = 64);
+                                        std::size_t max_pairs = 32768, std::size_t max_per_piece = 256);
 
 /// A convex fragment of a piece (projection coordinates of the piece's frame, counter-clockwise)
-/// and the views (ascending) whose shadows cover it.
+/// and the views (ascending) whose shadows cover it (none: seen from every view).
 struct ShadowFragment {
   std::vector<Pt2<double>> ring;
   std::vector<std::uint32_t> views;
 };
 
-/// The overlay of a piece's shadows: disjoint convex fragments whose union is the union of the
-/// shadows, each labelled by the views whose shadows contain it. False (out left partial) when
-/// more than `budget` fragments would be needed.
+/// The overlay of a piece's shadows: the piece cut into disjoint convex fragments along the
+/// shadows' edges, each labelled by the views whose shadows contain it. Each shadow is first
+/// clipped to the piece. False (out left partial) when more than `budget` fragments would be
+/// needed, or more than `max_splits` fragment-by-shadow splits (the work: bounding boxes reject
+/// the rest first). \warning double precision: fragments meet within rounding (slivers of that width
+/// may be lost or labelled as their neighbour).
 bool shadow_overlay(const ClippedPiece& piece, const PieceShadows& sh, std::vector<ShadowFragment>& out,
-                    std::size_t budget = 256);
+                    std::size_t budget = 2048, std::size_t max_splits = 65536);
 
 }  // namespace vkd::fast

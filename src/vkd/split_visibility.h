@@ -96,6 +96,18 @@ std::vector<Pt2<T>> split_convex(const std::vector<Pt2<T>>& p, const std::vector
     const Pt2<T>& a = s[e];
     const Pt2<T>& b = s[(e + 1) % s.size()];
     const std::array<T, 3> in = {-(b[1] - a[1]), b[0] - a[0], (b[1] - a[1]) * a[0] - (b[0] - a[0]) * a[1]};
+    // Wholly inside or wholly outside this edge's line: no clipping (what the clips would give).
+    bool all_in = true, all_out = true;
+    for (const auto& q : rest) {
+      const T f = in[0] * q[0] + in[1] * q[1] + in[2];
+      all_in = all_in && f >= T(0);
+      all_out = all_out && f < T(0);
+    }
+    if (all_in) continue;
+    if (all_out) {
+      if (ring_area2(rest) > T(0)) outside.push_back(std::move(rest));
+      return {};
+    }
     std::vector<Pt2<T>> out = clip_halfplane(rest, {-in[0], -in[1], -in[2]});
     if (out.size() >= 3 && ring_area2(out) > T(0)) outside.push_back(std::move(out));
     rest = clip_halfplane(rest, in);

@@ -103,6 +103,8 @@ TEST_CASE("Monte Carlo normalization: E within its propagated stderr of the exac
         }
       }
     }
-    CHECK(checked > 0);  // the occluders do make the estimates stochastic
+    // The occluders make mc stochastic; mc-cv's shadow fragments make it exact here (zero
+    // stderr: checked to 1e-9 above), and where it is stochastic the first branch checks it.
+    if (method == Normalization::Mc) CHECK(checked > 0);
   }
 }
