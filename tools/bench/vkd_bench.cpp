@@ -1,5 +1,5 @@
 // vkd_bench: benchmarks of the fast estimators, printed, never asserted.
-//   vkd_bench [SOURCE_DIR] [SHARED_DIR]
+//   vkd_bench [SOURCE_DIR] [SHARED_DIR] [sponza-sets | sponza-image | closed-form | rays]
 // 1. mc at 512 samples against raw rtcOccluded1 throughput on the same rays (one thread).
 // 2. mc-cv against mc: relative RMSE at equal run time on occluded cases (64 seeds).
 // 3. closed-form triangle integrals per second on one core (alone: vkd_bench SRC SHARED closed-form).
@@ -93,9 +93,9 @@ void bench_rays(const Case& c) {
               "(%.3g s), with the filter %.3g Mrays/s (%.3g s)\n",
               c.path.c_str(), t_mc / (reps * c.queries.size()), nrays, nrays / t_raw * 1e-6, t_raw, nrays / t_filtered * 1e-6,
               t_filtered);
-  std::printf("    overhead beyond ray queries: (t_mc - t_raw) / t_raw = %.2f ; (t_mc - t_filtered) / t_filtered = %.2f ; "
-              "fraction of mc time in raw rays %.2f (raw hits %ld, filtered hits %ld)\n",
-              (t_mc - t_raw) / t_raw, (t_mc - t_filtered) / t_filtered, t_raw / t_mc, hits_r, hits_f);
+  std::printf("    fraction of mc time in raw rays %.2f (raw rtcOccluded1 on the same rays, no filter: t_raw / t_mc); "
+              "fraction in filtered ray queries %.2f (EmbreeScene::visible: t_filtered / t_mc); raw hits %ld, filtered hits %ld\n",
+              t_raw / t_mc, t_filtered / t_mc, hits_r, hits_f);
 }
 
 // 2. mc-cv against mc at equal time.
@@ -388,6 +388,11 @@ int main(int argc, char** argv) {
     return 0;
   }
   Case def = load_case(src + "/cases/default/case.json");
+  if (argc > 3 && std::string(argv[3]) == "rays") {  // tools/bench/run rays: [1] alone, default and Sponza
+    bench_rays(def);
+    bench_rays(sponza_centroids(load_case(shared + "/perf/sponza_floor.json").scene));
+    return 0;
+  }
   bench_rays(def);
   bench_cv(def);
   bench_closed_form();
