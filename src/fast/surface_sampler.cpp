@@ -16,14 +16,26 @@ SurfaceSampler::SurfaceSampler(const std::vector<ClippedPiece>& pieces) {
       cdf_.push_back(total_);
     }
   }
+  const std::size_t G = fans_.size();
+  guide_.resize(G);
+  std::size_t f = 0;
+  for (std::size_t j = 0; j < G; ++j) {
+    const double t = double(j) / double(G) * total_;
+    while (f < G && cdf_[f] <= t) ++f;
+    guide_[j] = f;
+  }
 }
 
 SurfacePoint SurfaceSampler::map(double u1, double u2) const {
   SurfacePoint s;
   if (fans_.empty()) return s;
   const double t = u1 * total_;
-  std::size_t f = std::size_t(std::upper_bound(cdf_.begin(), cdf_.end(), t) - cdf_.begin());
-  if (f >= fans_.size()) f = fans_.size() - 1;
+  // the first fan with cdf > t (std::upper_bound's answer), from the guide table's guess
+  const std::size_t G = fans_.size();
+  std::size_t f = guide_[std::min(G - 1, std::size_t(u1 * double(G)))];
+  while (f > 0 && cdf_[f - 1] > t) --f;
+  while (f < G && cdf_[f] <= t) ++f;
+  if (f >= G) f = G - 1;
   const double lo = f == 0 ? 0.0 : cdf_[f - 1], hi = cdf_[f];
   double v = (t - lo) / (hi - lo);
   v = std::min(std::max(v, 0.0), 1.0);

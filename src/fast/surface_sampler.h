@@ -33,6 +33,10 @@ class SurfaceSampler {
   std::vector<Fan> fans_;
   std::vector<double> cdf_;  // cumulative area at the end of each fan triangle
   double total_ = 0;
+  // Guide table of the inverse CDF (the cutpoint method): guide_[j] is the first fan whose
+  // cdf exceeds j total / G, G = guide_.size(); map() starts its search there and walks to the
+  // exact upper_bound, so the fan picked is the same as by binary search, in O(1) expected.
+  std::vector<std::size_t> guide_;
 };
 
 }  // namespace vkd::fast
