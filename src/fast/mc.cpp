@@ -24,7 +24,8 @@ class Mc : public Estimator {
     const SampleTable tab = evaluate_uniform(f, sampler, n, set.seed, q);
     const double A = sampler.area();
     QueryEstimate e = new_estimate(pieces, n);
-    auto value = [&](std::size_t col) { return scaled_mean(A, n, [&](std::size_t i) { return tab.at(i, col); }); };
+    const std::vector<MeanSe> st = column_mean_se(tab);  // = scaled_mean's, column by column
+    auto value = [&](std::size_t col) { return Value{A * st[col].mean, A > 0 ? A * st[col].se : 0.0}; };
     auto area = [&](std::size_t col) { return value(col).value; };
     e.full = value(0);
     finish_estimate(e, M, value, area, t0);

@@ -9,8 +9,12 @@
 
 namespace vkd::fast {
 
-SampleTable evaluate_rows(const VisibilityIntegrand& f, const SurfaceSampler& s, std::size_t rows,
-                          const std::function<void(std::size_t, double&, double&)>& unit_point_of) {
+namespace {
+
+// evaluate_rows for any callable `unit_point_of` (a lambda: no std::function call per sample).
+template <class PointOf>
+SampleTable evaluate_rows_with(const VisibilityIntegrand& f, const SurfaceSampler& s, std::size_t rows,
+                               const PointOf& unit_point_of) {
   SampleTable t;
   t.rows = rows;
   t.width = f.width();
@@ -26,9 +30,16 @@ SampleTable evaluate_rows(const VisibilityIntegrand& f, const SurfaceSampler& s,
   return t;
 }
 
+}  // namespace
+
+SampleTable evaluate_rows(const VisibilityIntegrand& f, const SurfaceSampler& s, std::size_t rows,
+                          const std::function<void(std::size_t, double&, double&)>& unit_point_of) {
+  return evaluate_rows_with(f, s, rows, unit_point_of);
+}
+
 SampleTable evaluate_uniform(const VisibilityIntegrand& f, const SurfaceSampler& s, std::size_t n, std::uint64_t seed,
                              std::uint64_t q) {
-  return evaluate_rows(f, s, n, [&](std::size_t i, double& u1, double& u2) {
+  return evaluate_rows_with(f, s, n, [&](std::size_t i, double& u1, double& u2) {
     u1 = uniform01(seed, q, 0, i);
     u2 = uniform01(seed, q, 1, i);
   });
@@ -51,6 +62,27 @@ MeanSe mean_se(std::size_t begin, std::size_t end, const std::function<double(st
     ss += d * d;
   }
   m.se = std::sqrt(ss / double(n - 1) / double(n));
+  return m;
+}
+
+std::vector<MeanSe> column_mean_se(const SampleTable& t) {
+  const std::size_t n = t.rows, w = t.width;
+  std::vector<MeanSe> m(w);
+  if (n == 0) return m;
+  std::vector<double> s(w, 0.0), ss(w, 0.0);
+  for (std::size_t r = 0; r < n; ++r)
+    for (std::size_t c = 0; c < w; ++c) s[c] += t.v[r * w + c];
+  for (std::size_t c = 0; c < w; ++c) m[c].mean = s[c] / double(n);
+  if (n < 2) {  // one value says nothing about its spread
+    for (auto& x : m) x.se = HUGE_VAL;
+    return m;
+  }
+  for (std::size_t r = 0; r < n; ++r)
+    for (std::size_t c = 0; c < w; ++c) {
+      const double d = t.v[r * w + c] - m[c].mean;
+      ss[c] += d * d;
+    }
+  for (std::size_t c = 0; c < w; ++c) m[c].se = std::sqrt(ss[c] / double(n - 1) / double(n));
   return m;
 }
 

@@ -35,4 +35,9 @@ struct MeanSe {
 };
 MeanSe mean_se(std::size_t begin, std::size_t end, const std::function<double(std::size_t)>& g);
 
+/// mean_se of every column of `t` over all its rows: entry c equals, bit for bit,
+/// mean_se(0, t.rows, [&](std::size_t r) { return t.at(r, c); }) (the same sums in the same
+/// order), in two passes over the table and without a call per value.
+std::vector<MeanSe> column_mean_se(const SampleTable& t);
+
 }  // namespace vkd::fast

@@ -5,6 +5,7 @@
 
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -12,6 +13,7 @@
 
 #include "fast/estimate_json.h"
 #include "fast/estimator.h"
+#include "fast/sample_table.h"
 #include "vkd/case.h"
 #include "vkd/exact_domains.h"
 
@@ -217,5 +219,21 @@ TEST_CASE("estimates are identical with 1 and 2 threads", "[fast][determinism]")
     INFO(m);
     CHECK(one == two);
     CHECK(one != run(1).substr(0, 0));  // non-empty
+  }
+}
+
+TEST_CASE("column_mean_se is mean_se column by column, bit for bit", "[fast]") {
+  fast::SampleTable t;
+  t.rows = 333;
+  t.width = 7;
+  std::mt19937_64 g(5);
+  std::uniform_real_distribution<double> u(-1, 3);
+  for (std::size_t i = 0; i < t.rows * t.width; ++i) t.v.push_back(i % 5 == 0 ? 0.0 : u(g));
+  const auto all = fast::column_mean_se(t);
+  REQUIRE(all.size() == t.width);
+  for (std::size_t col = 0; col < t.width; ++col) {
+    const fast::MeanSe one = fast::mean_se(0, t.rows, [&](std::size_t r) { return t.at(r, col); });
+    CHECK(all[col].mean == one.mean);
+    CHECK(all[col].se == one.se);
   }
 }
