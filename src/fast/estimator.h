@@ -54,6 +54,17 @@ struct FastScene {
 /// `integrate` false: polygons and areas only (factor left 0).
 std::vector<ClippedPiece> box_pieces(const FastScene& s, const KernelBox& k, const Vec3& x, bool integrate = true);
 
+/// The polygons of box_pieces(s, k, x, false) for samplers, clipped in plain double instead of
+/// double-double: the candidates' triangles in local coordinates p - x (rounded once), clipped
+/// by the box's six planes in 3-D (Sutherland-Hodgman on fixed-size rings: no allocation per
+/// clip) and kept when their area is positive. The rings have the double-double path's vertex
+/// order (ccw in the plane frame, from the triangle's first vertex, the frame's half-planes in
+/// their order), so a sampler's fans are the same and its points move by rounding only (except
+/// where rounding decides whether a vertex lies on a box plane). Each piece has `triangle`,
+/// `ring3` and `area` (|sum of the fan's cross products| / 2); `frame` and `ring` are empty and
+/// `factor` 0 (no closed form). What mc samples on.
+std::vector<ClippedPiece> box_polygons(const FastScene& s, const KernelBox& k, const Vec3& x);
+
 /// Fills the observer and ancestor entries of `e` from per-column values: column 1 is the
 /// observer, columns 2..M-1 the ancestors, and the areas are in columns M+1..2M-1 (the layout of
 /// VisibilityIntegrand); M <= 1 means no observer.

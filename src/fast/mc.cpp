@@ -17,7 +17,7 @@ class Mc : public Estimator {
   QueryEstimate estimate(const FastScene& s, const KernelBox& k, const Vec3& x, const std::optional<Vec3>& y,
                          const std::vector<Vec3>& ancestors, std::uint64_t q, const EstimatorSettings& set) const override {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<ClippedPiece> pieces = box_pieces(s, k, x, false);
+    const std::vector<ClippedPiece> pieces = box_polygons(s, k, x);
     const SurfaceSampler sampler(pieces);
     const VisibilityIntegrand f(s.rays, s.triangles, pieces, k, x, y, ancestors);
     const std::size_t n = std::size_t(set.samples), M = f.factors();

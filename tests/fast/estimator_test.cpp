@@ -222,6 +222,49 @@ TEST_CASE("estimates are identical with 1 and 2 threads", "[fast][determinism]")
   }
 }
 
+TEST_CASE("box_polygons: the double-double pieces' rings in plain double", "[fast]") {
+  // random triangles around boxes (crossing faces, edges and corners, inside, outside), plus
+  // axis-aligned ones lying on the box planes
+  TestCase c = random_soup();
+  std::mt19937_64 g(99);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < 400; ++i) {
+    Vec3 o{u(g), u(g), 0.5 + u(g)};
+    Triangle t;
+    for (auto& v : t) v = o + Vec3{0.5 * u(g), 0.5 * u(g), 0.5 * u(g)};
+    c.scene.triangles.push_back(t);
+  }
+  quad(c.scene.triangles, {-0.6, -0.6, 0.6}, {0.6, -0.6, 0.6}, {0.6, 0.6, 0.6}, {-0.6, 0.6, 0.6});  // on the top face
+  fast::EmbreeScene rays(c.scene.triangles);
+  const fast::FastScene fs{c.scene.triangles, rays};
+  std::size_t pieces = 0, near_duplicates = 0;
+  for (const Vec3 x : {Vec3{0, 0, 0}, Vec3{0.2, 0.1, 0.7}, Vec3{-0.3, 0.45, 0.25}}) {
+    const auto dd = fast::box_pieces(fs, c.k, x, false);
+    const auto d = fast::box_polygons(fs, c.k, x);
+    REQUIRE(d.size() == dd.size());
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      INFO("piece " << i << " triangle " << dd[i].triangle);
+      CHECK(d[i].triangle == dd[i].triangle);
+      CHECK(std::fabs(d[i].area - dd[i].area) <= 1e-12 * dd[i].area);
+      auto near = [](const Vec3& a, const Vec3& b) {
+        return std::fabs(a[0] - b[0]) <= 1e-12 && std::fabs(a[1] - b[1]) <= 1e-12 && std::fabs(a[2] - b[2]) <= 1e-12;
+      };
+      if (d[i].ring3.size() == dd[i].ring3.size()) {  // the same vertices, in the same order
+        for (std::size_t v = 0; v < d[i].ring3.size(); ++v) CHECK(near(d[i].ring3[v], dd[i].ring3[v]));
+      } else {  // rounding kept a near-duplicate vertex (a triangle edge through a box corner)
+        ++near_duplicates;
+        for (const auto& p : d[i].ring3)
+          CHECK(std::any_of(dd[i].ring3.begin(), dd[i].ring3.end(), [&](const Vec3& q) { return near(p, q); }));
+        for (const auto& p : dd[i].ring3)
+          CHECK(std::any_of(d[i].ring3.begin(), d[i].ring3.end(), [&](const Vec3& q) { return near(p, q); }));
+      }
+      CHECK(near(d[i].ring3[0], dd[i].ring3[0]));  // the fans start at the same vertex
+    }
+    pieces += d.size();
+  }
+  CHECK(near_duplicates * 20 <= pieces);
+}
+
 TEST_CASE("column_mean_se is mean_se column by column, bit for bit", "[fast]") {
   fast::SampleTable t;
   t.rows = 333;

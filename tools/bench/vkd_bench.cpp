@@ -66,10 +66,11 @@ void bench_rays(const Case& c) {
     for (int s = 0; s < reps; ++s)
       mc->estimate({c.scene.triangles, rays}, c.kernel, q.x, c.observer, q.ancestors, qi, {N, std::uint64_t(s)});
     t_mc += since(t0);
-    // The same rays: the same sample points (mc's streams), y first, ancestors where y sees.
+    // The same rays: the same sample points (mc's streams on mc's polygons, box_polygons), y
+    // first, ancestors where y sees (mc also skips points whose piece is edge-on from y).
     std::vector<std::pair<Vec3, Vec3>> segs;
     std::vector<std::size_t> own;
-    const auto pieces = clipped_pieces(c.scene.triangles, c.kernel, q.x);
+    const auto pieces = fast::box_polygons({c.scene.triangles, rays}, c.kernel, q.x);
     const fast::SurfaceSampler sm(pieces);
     for (int s = 0; s < reps; ++s)
       for (int i = 0; i < N; ++i) {
