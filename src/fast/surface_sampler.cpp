@@ -6,6 +6,10 @@
 namespace vkd::fast {
 
 SurfaceSampler::SurfaceSampler(const std::vector<ClippedPiece>& pieces) {
+  std::size_t nf = 0;
+  for (const auto& p : pieces) nf += p.ring3.size() >= 3 ? p.ring3.size() - 2 : 0;
+  fans_.reserve(nf);
+  cdf_.reserve(nf);
   for (std::size_t i = 0; i < pieces.size(); ++i) {
     const auto& r = pieces[i].ring3;
     for (std::size_t e = 1; e + 1 < r.size(); ++e) {
