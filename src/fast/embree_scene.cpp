@@ -46,10 +46,26 @@ void occlusion_filter(const RTCFilterFunctionNArguments* args) {
   }
 }
 
-bool collect_primitive(RTCPointQueryFunctionArguments* args) {
-  static_cast<std::vector<std::size_t>*>(args->userPtr)->push_back(args->primID);
-  return false;  // the query ball is not changed
+// The point query's user data: the candidates so far and, with bbox_test (box_candidates), the
+// box (scene units, already enlarged by the query's rounding margin) that a candidate's
+// bounding box must meet.
+struct NearBox {
+  std::vector<std::size_t>* out;
+  const std::vector<Triangle>* tris;
+  bool bbox_test;
+  Vec3 lo, hi;
+};
 
+bool collect_primitive(RTCPointQueryFunctionArguments* args) {
+  auto* q = static_cast<NearBox*>(args->userPtr);
+  if (q->bbox_test) {
+    const Triangle& t = (*q->tris)[args->primID];
+    for (int k = 0; k < 3; ++k)
+      if (std::max({t[0][k], t[1][k], t[2][k]}) < q->lo[k] || std::min({t[0][k], t[1][k], t[2][k]}) > q->hi[k])
+        return false;  // its bounding box misses the box: not a candidate
+  }
+  q->out->push_back(args->primID);
+  return false;  // the query ball is not changed
 }
 
 // Closest-hit filter: only the excluded primitive is rejected.
@@ -147,6 +163,12 @@ EmbreeScene::~EmbreeScene() {
 }
 
 std::vector<std::size_t> EmbreeScene::triangles_near_box(const Vec3& lo, const Vec3& hi) const {
+  return near_box(lo, hi, false);
+}
+
+std::vector<std::size_t> EmbreeScene::box_candidates(const Vec3& lo, const Vec3& hi) const { return near_box(lo, hi, true); }
+
+std::vector<std::size_t> EmbreeScene::near_box(const Vec3& lo, const Vec3& hi, bool bbox_test) const {
   std::vector<std::size_t> out;
   if (impl_->tris.empty()) return out;
   RTCPointQuery q;
@@ -158,9 +180,15 @@ std::vector<std::size_t> EmbreeScene::triangles_near_box(const Vec3& lo, const V
   q.z = float(c[2]);
   q.time = 0;
   q.radius = float(0.5 * std::sqrt(dot(d, d)) * (1 + 1e-5) + 1e-5 * far + 1e-30);
+  // the ball's margin on the box as well, for the bounding-box test in double, and more than
+  // the callers' own rejection slack (2^-40 relative to the coordinates, closed_form.cpp)
+  double mag = 0;
+  for (int k = 0; k < 3; ++k) mag = std::max({mag, std::fabs(lo[k]), std::fabs(hi[k])});
+  const double margin = 1e-5 * (std::sqrt(dot(d, d)) + far) + 0x1p-37 * mag + 1e-30;
+  NearBox nb{&out, &impl_->tris, bbox_test, lo - Vec3{margin, margin, margin}, hi + Vec3{margin, margin, margin}};
   RTCPointQueryContext ctx;
   rtcInitPointQueryContext(&ctx);
-  rtcPointQuery(impl_->scene, &q, &ctx, collect_primitive, &out);
+  rtcPointQuery(impl_->scene, &q, &ctx, collect_primitive, &nb);
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;

@@ -45,6 +45,10 @@ class EmbreeScene {
   /// Indices (ascending) of a superset of the triangles meeting the box lo..hi: Embree point
   /// query on a ball around the box, enlarged for float rounding; callers reject exactly after.
   std::vector<std::size_t> triangles_near_box(const Vec3& lo, const Vec3& hi) const;
+  /// The triangles of triangles_near_box(lo, hi) whose bounding box (double) meets the box
+  /// enlarged by the query's float margin: still a superset of the triangles meeting the box,
+  /// and about the set of them (the ball around a box holds ~2.7 times its volume).
+  std::vector<std::size_t> box_candidates(const Vec3& lo, const Vec3& hi) const;
   /// A closest hit: the ray parameter t (direction as given, not normalized), the triangle and the
   /// hit point recomputed in double on the double triangle's plane (Embree's float t only picks
   /// the triangle).
@@ -61,6 +65,7 @@ class EmbreeScene {
   static constexpr double kWiden = 1e-4;
 
  private:
+  std::vector<std::size_t> near_box(const Vec3& lo, const Vec3& hi, bool bbox_test) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -77,7 +77,7 @@ void clip_plane(const Ring& in, int m, double s, double c, Ring& out) {
 }  // namespace
 
 std::vector<ClippedPiece> box_polygons(const FastScene& s, const KernelBox& k, const Vec3& x) {
-  const std::vector<std::size_t> cand = s.rays.triangles_near_box(x - k.h, x + k.h);
+  const std::vector<std::size_t> cand = s.rays.box_candidates(x - k.h, x + k.h);
   std::vector<ClippedPiece> pieces;
   pieces.reserve(cand.size());
   Ring a, b;
