@@ -53,19 +53,17 @@ std::vector<double> flat_exact(const ExactQueryResult& r) {
   return v;
 }
 
-// 1. The estimator's time against the time of its own rays alone.
+// 1. The estimator's time against the time of its own rays alone. Each of the three timings
+// (mc, its rays through EmbreeScene::visible, the same rays by raw rtcOccluded1) is the
+// minimum over `rounds` interleaved rounds, so that a busy machine slows all three alike.
 void bench_rays(const Case& c) {
   fast::EmbreeScene rays(c.scene.triangles);
   auto mc = fast::make_estimator("mc");
-  const int reps = 400, N = 512;
+  const int reps = 400, N = 512, rounds = 3;
   double t_mc = 0, t_filtered = 0, t_raw = 0;
   long nrays = 0, hits_f = 0, hits_r = 0;
   for (std::size_t qi = 0; qi < c.queries.size(); ++qi) {
     const Query& q = c.queries[qi];
-    auto t0 = Clock::now();
-    for (int s = 0; s < reps; ++s)
-      mc->estimate({c.scene.triangles, rays}, c.kernel, q.x, c.observer, q.ancestors, qi, {N, std::uint64_t(s)});
-    t_mc += since(t0);
     // The same rays: the same sample points (mc's streams on mc's polygons, box_polygons), y
     // first, ancestors where y sees (mc also skips points whose piece is edge-on from y).
     std::vector<std::pair<Vec3, Vec3>> segs;
@@ -83,17 +81,28 @@ void bench_rays(const Case& c) {
           for (const auto& a : q.ancestors) segs.push_back({a, P}), own.push_back(t);
       }
     nrays += long(segs.size());
-    t0 = Clock::now();
-    for (std::size_t r = 0; r < segs.size(); ++r) hits_f += !rays.visible(segs[r].first, segs[r].second, own[r]);
-    t_filtered += since(t0);
-    t0 = Clock::now();
-    for (const auto& sg : segs) hits_r += rays.occluded_raw(sg.first, sg.second);
-    t_raw += since(t0);
+    double m_mc = HUGE_VAL, m_f = HUGE_VAL, m_r = HUGE_VAL;
+    for (int round = 0; round < rounds; ++round) {
+      auto t0 = Clock::now();
+      for (int s = 0; s < reps; ++s)
+        mc->estimate({c.scene.triangles, rays}, c.kernel, q.x, c.observer, q.ancestors, qi, {N, std::uint64_t(s)});
+      m_mc = std::min(m_mc, since(t0));
+      long hf = 0, hr = 0;
+      t0 = Clock::now();
+      for (std::size_t r = 0; r < segs.size(); ++r) hf += !rays.visible(segs[r].first, segs[r].second, own[r]);
+      m_f = std::min(m_f, since(t0));
+      t0 = Clock::now();
+      for (const auto& sg : segs) hr += rays.occluded_raw(sg.first, sg.second);
+      m_r = std::min(m_r, since(t0));
+      hits_f = round == 0 ? hits_f + hf : hits_f;
+      hits_r = round == 0 ? hits_r + hr : hits_r;
+    }
+    t_mc += m_mc, t_filtered += m_f, t_raw += m_r;
   }
-  std::printf("[1] mc, 512 samples, one thread, %s: %.3g s per query; its %ld rays: raw rtcOccluded1 %.3g Mrays/s "
-              "(%.3g s), with the filter %.3g Mrays/s (%.3g s)\n",
+  std::printf("[1] mc, 512 samples, one thread, %s: %.3g s per query; its %ld rays (one at a time, as mc casts them): "
+              "raw rtcOccluded1 %.3g Mrays/s (%.3g s), with the filter %.3g Mrays/s (%.3g s); min of %d rounds\n",
               c.path.c_str(), t_mc / (reps * c.queries.size()), nrays, nrays / t_raw * 1e-6, t_raw, nrays / t_filtered * 1e-6,
-              t_filtered);
+              t_filtered, rounds);
   std::printf("    fraction of mc time in raw rays %.2f (raw rtcOccluded1 on the same rays, no filter: t_raw / t_mc); "
               "fraction in filtered ray queries %.2f (EmbreeScene::visible: t_filtered / t_mc); raw hits %ld, filtered hits %ld\n",
               t_raw / t_mc, t_filtered / t_mc, hits_r, hits_f);
