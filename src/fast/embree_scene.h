@@ -48,6 +48,12 @@ class EmbreeScene {
   /// entries kNone (a count, not indices: "too many").
   std::vector<std::size_t> triangles_near_box(const Vec3& lo, const Vec3& hi,
                                               std::size_t max_count = std::numeric_limits<std::size_t>::max()) const;
+  /// The triangles of triangles_near_box(lo, hi) whose bounding box (double) meets the box
+  /// enlarged by the query's float margin: still a superset of the triangles meeting the box,
+  /// and about the set of them (the ball around a box holds ~2.7 times its volume); `max_count`
+  /// as above.
+  std::vector<std::size_t> box_candidates(const Vec3& lo, const Vec3& hi,
+                                          std::size_t max_count = std::numeric_limits<std::size_t>::max()) const;
   /// A closest hit: the ray parameter t (direction as given, not normalized), the triangle and the
   /// hit point recomputed in double on the double triangle's plane (Embree's float t only picks
   /// the triangle).
@@ -64,6 +70,7 @@ class EmbreeScene {
   static constexpr double kWiden = 1e-4;
 
  private:
+  std::vector<std::size_t> near_box(const Vec3& lo, const Vec3& hi, bool bbox_test, std::size_t max_count) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -17,14 +17,15 @@ class Mc : public Estimator {
   QueryEstimate estimate(const FastScene& s, const KernelBox& k, const Vec3& x, const std::optional<Vec3>& y,
                          const std::vector<Vec3>& ancestors, std::uint64_t q, const EstimatorSettings& set) const override {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<ClippedPiece> pieces = box_pieces(s, k, x, false);
+    const std::vector<ClippedPiece> pieces = box_polygons(s, k, x);
     const SurfaceSampler sampler(pieces);
     const VisibilityIntegrand f(s.rays, s.triangles, pieces, k, x, y, ancestors);
     const std::size_t n = std::size_t(set.samples), M = f.factors();
     const SampleTable tab = evaluate_uniform(f, sampler, n, set.seed, q);
     const double A = sampler.area();
     QueryEstimate e = new_estimate(pieces, n);
-    auto value = [&](std::size_t col) { return scaled_mean(A, n, [&](std::size_t i) { return tab.at(i, col); }); };
+    const std::vector<MeanSe> st = column_mean_se(tab);  // = scaled_mean's, column by column
+    auto value = [&](std::size_t col) { return Value{A * st[col].mean, A > 0 ? A * st[col].se : 0.0}; };
     auto area = [&](std::size_t col) { return value(col).value; };
     e.full = value(0);
     finish_estimate(e, M, value, area, t0);

@@ -109,7 +109,7 @@ std::vector<PieceShadows> piece_shadows(const FastScene& s, const std::vector<Cl
     Vec3 lo = x - k.h, hi = x + k.h;
     for (int m = 0; m < 3; ++m) lo[m] = std::min(lo[m], view[m]), hi[m] = std::max(hi[m], view[m]);
     const std::size_t limit = std::min(budget, max_pairs / std::max<std::size_t>(1, np));
-    const std::vector<std::size_t> cand = s.rays.triangles_near_box(lo, hi, limit);
+    const std::vector<std::size_t> cand = s.rays.box_candidates(lo, hi, limit);
     const Vec3 v = view - x;
     std::vector<Triangle> local;
     if (cand.size() <= limit)

@@ -1,5 +1,5 @@
 // vkd_bench: benchmarks of the fast estimators, printed, never asserted.
-//   vkd_bench [SOURCE_DIR] [SHARED_DIR]
+//   vkd_bench [SOURCE_DIR] [SHARED_DIR] [sponza-sets | sponza-image | closed-form | rays]
 // 1. mc at 512 samples against raw rtcOccluded1 throughput on the same rays (one thread).
 // 2. mc-cv against mc: relative RMSE at equal run time on occluded cases (64 seeds).
 // 3. closed-form triangle integrals per second on one core (alone: vkd_bench SRC SHARED closed-form).
@@ -53,23 +53,22 @@ std::vector<double> flat_exact(const ExactQueryResult& r) {
   return v;
 }
 
-// 1. The estimator's time against the time of its own rays alone.
+// 1. The estimator's time against the time of its own rays alone. Each of the three timings
+// (mc, its rays through EmbreeScene::visible, the same rays by raw rtcOccluded1) is the
+// minimum over `rounds` interleaved rounds, so that a busy machine slows all three alike.
 void bench_rays(const Case& c) {
   fast::EmbreeScene rays(c.scene.triangles);
   auto mc = fast::make_estimator("mc");
-  const int reps = 400, N = 512;
+  const int reps = 400, N = 512, rounds = 3;
   double t_mc = 0, t_filtered = 0, t_raw = 0;
   long nrays = 0, hits_f = 0, hits_r = 0;
   for (std::size_t qi = 0; qi < c.queries.size(); ++qi) {
     const Query& q = c.queries[qi];
-    auto t0 = Clock::now();
-    for (int s = 0; s < reps; ++s)
-      mc->estimate({c.scene.triangles, rays}, c.kernel, q.x, c.observer, q.ancestors, qi, {N, std::uint64_t(s)});
-    t_mc += since(t0);
-    // The same rays: the same sample points (mc's streams), y first, ancestors where y sees.
+    // The same rays: the same sample points (mc's streams on mc's polygons, box_polygons), y
+    // first, ancestors where y sees (mc also skips points whose piece is edge-on from y).
     std::vector<std::pair<Vec3, Vec3>> segs;
     std::vector<std::size_t> own;
-    const auto pieces = clipped_pieces(c.scene.triangles, c.kernel, q.x);
+    const auto pieces = fast::box_polygons({c.scene.triangles, rays}, c.kernel, q.x);
     const fast::SurfaceSampler sm(pieces);
     for (int s = 0; s < reps; ++s)
       for (int i = 0; i < N; ++i) {
@@ -82,20 +81,31 @@ void bench_rays(const Case& c) {
           for (const auto& a : q.ancestors) segs.push_back({a, P}), own.push_back(t);
       }
     nrays += long(segs.size());
-    t0 = Clock::now();
-    for (std::size_t r = 0; r < segs.size(); ++r) hits_f += !rays.visible(segs[r].first, segs[r].second, own[r]);
-    t_filtered += since(t0);
-    t0 = Clock::now();
-    for (const auto& sg : segs) hits_r += rays.occluded_raw(sg.first, sg.second);
-    t_raw += since(t0);
+    double m_mc = HUGE_VAL, m_f = HUGE_VAL, m_r = HUGE_VAL;
+    for (int round = 0; round < rounds; ++round) {
+      auto t0 = Clock::now();
+      for (int s = 0; s < reps; ++s)
+        mc->estimate({c.scene.triangles, rays}, c.kernel, q.x, c.observer, q.ancestors, qi, {N, std::uint64_t(s)});
+      m_mc = std::min(m_mc, since(t0));
+      long hf = 0, hr = 0;
+      t0 = Clock::now();
+      for (std::size_t r = 0; r < segs.size(); ++r) hf += !rays.visible(segs[r].first, segs[r].second, own[r]);
+      m_f = std::min(m_f, since(t0));
+      t0 = Clock::now();
+      for (const auto& sg : segs) hr += rays.occluded_raw(sg.first, sg.second);
+      m_r = std::min(m_r, since(t0));
+      hits_f = round == 0 ? hits_f + hf : hits_f;
+      hits_r = round == 0 ? hits_r + hr : hits_r;
+    }
+    t_mc += m_mc, t_filtered += m_f, t_raw += m_r;
   }
-  std::printf("[1] mc, 512 samples, one thread, %s: %.3g s per query; its %ld rays: raw rtcOccluded1 %.3g Mrays/s "
-              "(%.3g s), with the filter %.3g Mrays/s (%.3g s)\n",
+  std::printf("[1] mc, 512 samples, one thread, %s: %.3g s per query; its %ld rays (one at a time, as mc casts them): "
+              "raw rtcOccluded1 %.3g Mrays/s (%.3g s), with the filter %.3g Mrays/s (%.3g s); min of %d rounds\n",
               c.path.c_str(), t_mc / (reps * c.queries.size()), nrays, nrays / t_raw * 1e-6, t_raw, nrays / t_filtered * 1e-6,
-              t_filtered);
-  std::printf("    overhead beyond ray queries: (t_mc - t_raw) / t_raw = %.2f ; (t_mc - t_filtered) / t_filtered = %.2f ; "
-              "fraction of mc time in raw rays %.2f (raw hits %ld, filtered hits %ld)\n",
-              (t_mc - t_raw) / t_raw, (t_mc - t_filtered) / t_filtered, t_raw / t_mc, hits_r, hits_f);
+              t_filtered, rounds);
+  std::printf("    fraction of mc time in raw rays %.2f (raw rtcOccluded1 on the same rays, no filter: t_raw / t_mc); "
+              "fraction in filtered ray queries %.2f (EmbreeScene::visible: t_filtered / t_mc); raw hits %ld, filtered hits %ld\n",
+              t_raw / t_mc, t_filtered / t_mc, hits_r, hits_f);
 }
 
 // 2. mc-cv against mc at equal time.
@@ -388,6 +398,11 @@ int main(int argc, char** argv) {
     return 0;
   }
   Case def = load_case(src + "/cases/default/case.json");
+  if (argc > 3 && std::string(argv[3]) == "rays") {  // tools/bench/run rays: [1] alone, default and Sponza
+    bench_rays(def);
+    bench_rays(sponza_centroids(load_case(shared + "/perf/sponza_floor.json").scene));
+    return 0;
+  }
   bench_rays(def);
   bench_cv(def);
   bench_closed_form();
