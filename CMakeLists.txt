@@ -140,6 +140,7 @@ add_executable(vkd_tests
   tests/reference/filtered_exact_test.cpp
   tests/src/io/vtk_domains_test.cpp
   tests/fast/estimator_test.cpp
+  tests/fast/shadow_regions_test.cpp
   tests/check/result_check_test.cpp
   tests/render/photon_tracer_test.cpp
   tests/render/render_case_test.cpp

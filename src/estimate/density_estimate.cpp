@@ -37,7 +37,8 @@ const char* coplanar_ancestors_name(CoplanarAncestors c) {
 }
 
 Factors ExactNormalizer::factors(const KernelBox& k, const Vec3& x, std::size_t tri, const std::optional<Vec3>& y,
-                                 bool need_observer, const std::vector<Vec3>& ancestors) const {
+                                 bool need_observer, const std::vector<Vec3>& ancestors,
+                                 const std::vector<double>& /*weights: the exact work does not use them*/) const {
   Factors f;
   f.tangent = ref_.tangent_factor(k, x, tri).to_double();
   if (need_observer && y) {
@@ -107,6 +108,7 @@ PointEstimate DensityEstimator::estimate(const Vec3& x, std::size_t tri, const s
   }
   // Visibility, only where a stage needs it.
   std::vector<Vec3> ancestors;
+  std::vector<double> weights;  // per ancestor: its photons' K P (what its factor divides)
   std::map<Vec3, std::size_t> ancestor_index;
   for (auto& u : used) {
     const Photon& p = map_.photons()[u.i];
@@ -114,14 +116,18 @@ PointEstimate DensityEstimator::estimate(const Vec3& x, std::size_t tri, const s
     if (need_va && u.vo) {
       u.va = !(coplanar_ == CoplanarAncestors::Blind && ancestor_in_plane(p, pe.triangle)) &&
              ref_.visible(p.ancestor, x, {pe.triangle});
-      if (u.va && need_ancestor_factors && !ancestor_index.count(p.ancestor)) {
-        ancestor_index[p.ancestor] = ancestors.size();
-        ancestors.push_back(p.ancestor);
+      if (u.va && need_ancestor_factors) {
+        if (!ancestor_index.count(p.ancestor)) {
+          ancestor_index[p.ancestor] = ancestors.size();
+          ancestors.push_back(p.ancestor);
+          weights.push_back(0.0);
+        }
+        weights[ancestor_index[p.ancestor]] += u.w.get_d();
       }
     }
   }
   Factors f = norm_.factors(k_, x, pe.triangle, y_, need_observer_factor,
-                            need_ancestor_factors ? ancestors : std::vector<Vec3>{});
+                            need_ancestor_factors ? ancestors : std::vector<Vec3>{}, weights);
   pe.F_t = f.tangent;
   pe.F_observer = f.observer;
 

@@ -98,7 +98,8 @@ class ExactNormalizer : public Normalizer {
  public:
   explicit ExactNormalizer(const ExactReference& ref) : ref_(ref) {}
   Factors factors(const KernelBox& k, const Vec3& x, std::size_t tri, const std::optional<Vec3>& y,
-                  bool need_observer, const std::vector<Vec3>& ancestors) const override;
+                  bool need_observer, const std::vector<Vec3>& ancestors,
+                  const std::vector<double>& weights = {}) const override;
   const char* name() const override { return "exact"; }
 
  private:

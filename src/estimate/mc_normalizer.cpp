@@ -1,5 +1,7 @@
 #include "estimate/mc_normalizer.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -11,8 +13,8 @@
 namespace vkd {
 
 McNormalizer::McNormalizer(const ExactReference& ref, Normalization method, int samples, std::uint64_t seed,
-                           const fast::EmbreeScene* rays)
-    : ref_(ref), method_(method) {
+                           const fast::EmbreeScene* rays, AncestorSamples ancestors)
+    : ref_(ref), method_(method), ancestor_samples_(ancestors) {
   if (method == Normalization::Exact) throw std::invalid_argument("McNormalizer: exact is not a Monte Carlo normalization");
   if (samples < 1)
     throw InputError("Monte Carlo normalization needs at least 1 sample per factor (" + std::to_string(samples) + " asked)");
@@ -28,13 +30,26 @@ McNormalizer::McNormalizer(const ExactReference& ref, Normalization method, int 
 McNormalizer::~McNormalizer() = default;
 
 std::unique_ptr<Normalizer> make_normalizer(const ExactReference& ref, Normalization n, int samples,
-                                            std::uint64_t seed, const fast::EmbreeScene* rays) {
+                                            std::uint64_t seed, const fast::EmbreeScene* rays, AncestorSamples ancestors) {
   if (n == Normalization::Exact) return std::make_unique<ExactNormalizer>(ref);
-  return std::make_unique<McNormalizer>(ref, n, samples, seed, rays);
+  return std::make_unique<McNormalizer>(ref, n, samples, seed, rays, ancestors);
+}
+
+std::vector<int> ancestor_samples(const std::vector<double>& weights, std::size_t count, int samples) {
+  if (weights.size() != count || count == 0) return {};
+  double total = 0;
+  for (double w : weights) total += std::max(0.0, w);
+  std::vector<int> n(count, std::min(samples, kMinAncestorSamples));
+  if (!(total > 0)) return n;
+  const double budget = 2.0 * double(samples);
+  for (std::size_t j = 0; j < count; ++j)
+    n[j] = int(std::clamp(std::ceil(budget * std::max(0.0, weights[j]) / total), double(n[j]), double(std::max(samples, n[j]))));
+  return n;
 }
 
 Factors McNormalizer::factors(const KernelBox& k, const Vec3& x, std::size_t tri, const std::optional<Vec3>& y,
-                              bool need_observer, const std::vector<Vec3>& ancestors) const {
+                              bool need_observer, const std::vector<Vec3>& ancestors,
+                                 const std::vector<double>& weights) const {
   Factors f;
   f.tangent = ref_.tangent_factor(k, x, tri).to_double();
   if (!(need_observer && y)) return f;
@@ -50,7 +65,10 @@ Factors McNormalizer::factors(const KernelBox& k, const Vec3& x, std::size_t tri
     key = fast::splitmix64(key ^ b);
   }
   fast::FastScene s{ref_.scene().triangles, *rays_};
-  fast::QueryEstimate e = est_->estimate(s, k, x, y, ancestors, key, set_);
+  fast::EstimatorSettings set = set_;
+  if (method_ == Normalization::McCv && ancestor_samples_ == AncestorSamples::Weighted)
+    set.ancestor_samples = ancestor_samples(weights, ancestors.size(), set_.samples);
+  fast::QueryEstimate e = est_->estimate(s, k, x, y, ancestors, key, set);
   f.observer = e.observer->value;
   f.observer_stderr = e.observer->stderr_;
   for (const auto& a : e.ancestors) {

@@ -5,6 +5,7 @@
 // (plus the seed), so results do not depend on the order or thread in which points are asked.
 #pragma once
 #include <memory>
+#include <vector>
 
 #include "estimate/normalizer.h"
 #include "fast/estimator.h"
@@ -18,10 +19,11 @@ class McNormalizer : public Normalizer {
   /// otherwise). `rays`: an Embree scene of ref's triangles to share (a renderer's); null: the
   /// normalizer builds its own.
   McNormalizer(const ExactReference& ref, Normalization method, int samples, std::uint64_t seed,
-               const fast::EmbreeScene* rays = nullptr);
+               const fast::EmbreeScene* rays = nullptr, AncestorSamples ancestors = AncestorSamples::Weighted);
   ~McNormalizer() override;
   Factors factors(const KernelBox& k, const Vec3& x, std::size_t tri, const std::optional<Vec3>& y,
-                  bool need_observer, const std::vector<Vec3>& ancestors) const override;
+                  bool need_observer, const std::vector<Vec3>& ancestors,
+                  const std::vector<double>& weights = {}) const override;
   const char* name() const override { return normalization_name(method_); }
 
  private:
@@ -31,12 +33,25 @@ class McNormalizer : public Normalizer {
   std::unique_ptr<fast::EmbreeScene> own_rays_;  ///< when no scene is shared
   const fast::EmbreeScene* rays_ = nullptr;
   fast::EstimatorSettings set_;
+  AncestorSamples ancestor_samples_ = AncestorSamples::Weighted;
 };
+
+/// The fewest samples an ancestor factor gets from ancestor_samples (two per replicate of mc-cv).
+constexpr int kMinAncestorSamples = 32;
+
+/// How mc-cv's samples are spent on the ancestor factors of one point (VONOVANA): ancestor j of
+/// weight w_j (its photons' K P, what F(V(y, x, a_j)) divides) gets n_j = ceil(2 N w_j / sum w),
+/// at least min(N, kMinAncestorSamples) and at most N (N = `samples`, the observer's count). The
+/// estimate's variance from the factors is about sum_j w_j^2 var(F_j) / F_j^4, var(F_j) ~ 1 / n_j;
+/// for factors of one size, n_j proportional to w_j minimizes it for a budget of 2 N samples. Empty
+/// when `weights` does not give one weight per ancestor (every factor then gets N).
+std::vector<int> ancestor_samples(const std::vector<double>& weights, std::size_t count, int samples);
 
 /// The normalizer `n`: Exact (ExactNormalizer, the reference) or a Monte Carlo one (Mc, McCv:
 /// McNormalizer with `samples` per factor, `seed`, and the Embree scene `rays` when one is shared).
 /// The one place where vkd estimate and vkd render choose their factors.
 std::unique_ptr<Normalizer> make_normalizer(const ExactReference& ref, Normalization n, int samples,
-                                            std::uint64_t seed, const fast::EmbreeScene* rays = nullptr);
+                                            std::uint64_t seed, const fast::EmbreeScene* rays = nullptr,
+                                            AncestorSamples ancestors = AncestorSamples::Weighted);
 
 }  // namespace vkd

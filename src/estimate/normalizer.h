@@ -22,6 +22,12 @@ constexpr const char* normalization_name(Normalization n) {
   return "?";
 }
 
+/// How mc-cv spends samples on ancestor factors: by weight (ancestor_samples in mc_normalizer.h: the default)
+/// or N each, with each ancestor's own shadows (the `vkd factor` estimator as is).
+enum class AncestorSamples { Weighted, Full };
+constexpr std::array<std::pair<const char*, AncestorSamples>, 2> kAncestorSamplesNames = {
+    {{"weighted", AncestorSamples::Weighted}, {"full", AncestorSamples::Full}}};
+
 /// Factors for one estimation point x (box B(x) of half-widths h), with standard errors (zero for
 /// exact normalizers). Units: area (scene units squared).
 struct Factors {
@@ -35,8 +41,11 @@ class Normalizer {
  public:
   virtual ~Normalizer() = default;
   /// The factors at x on scene triangle `tri` seen from y; `need_observer` false skips D(y, x).
+  /// `weights` (empty, or one per ancestor): what each ancestor's factor weighs in the estimate
+  /// (its photons' kernel-weighted power), for a normalizer that spends its work by weight.
   virtual Factors factors(const KernelBox& k, const Vec3& x, std::size_t tri, const std::optional<Vec3>& y,
-                          bool need_observer, const std::vector<Vec3>& ancestors) const = 0;
+                          bool need_observer, const std::vector<Vec3>& ancestors,
+                          const std::vector<double>& weights = {}) const = 0;
   virtual const char* name() const = 0;
 };
 

@@ -21,8 +21,14 @@ namespace vkd::fast {
 
 /// Settings of a run: N samples per query (the paper uses 512) and the seed.
 struct EstimatorSettings {
+  EstimatorSettings(int samples_ = 512, std::uint64_t seed_ = 0) : samples(samples_), seed(seed_) {}
   int samples = 512;
   std::uint64_t seed = 0;
+  /// Samples per ancestor factor, one per ancestor (empty: `samples` each, every factor alike).
+  /// mc-cv with counts: the ancestors' own shadows are not computed and each ancestor factor is
+  /// the observer's corrected on its own samples (the normalization of a render's VONOVANA,
+  /// where every photon brings its ancestor; McNormalizer sets them by each one's weight).
+  std::vector<int> ancestor_samples;
 };
 
 /// One factor with its claimed standard error (same units: area).

@@ -20,11 +20,24 @@
 // visible fragments are summed directly (no difference of large closed forms: a factor much
 // smaller than its box's keeps its relative accuracy). Without an observer nothing is sampled;
 // `full` is closed form; areas the same with K = 1.
+//
+// With per-ancestor sample counts (EstimatorSettings::ancestor_samples: a render's VONOVANA, one
+// ancestor per photon) the ancestors cast no shadows into the overlay ("lite"): Vis_j is the
+// observer's guess (a_j taken to see all that y sees), and ancestor j's residual is sampled on
+// what y is taken to see (its visible fragments, unshadowed and whole pieces: K (V_y V_aj - E_j))
+// with n_j points, the first n_j / R of each of R replicates of a rotated Halton sequence (whose
+// prefixes are well spread), plus the hidden fragments' part from the observer's samples (rays
+// to a_j only where y sees). The two sample sets are independent: their variances add. Unbiased;
+// with few samples and rare occlusion the replicates' spread can miss it (a zero or small
+// stderr where the residual is a rare event: tests/fast/estimator_test.cpp checks the error bars
+// at 256 samples and the mean alone at 32).
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <stdexcept>
 
 #include "fast/estimator.h"
 #include "fast/rqmc.h"
@@ -116,8 +129,23 @@ class McCv : public Estimator {
       rings.push_back(std::move(c));
       regions.push_back(std::move(r));
     };
-    const std::vector<PieceShadows> shadows =
-        M > 1 ? piece_shadows(s, pieces, k, x, views) : std::vector<PieceShadows>(pieces.size());
+    // With per-ancestor sample counts the overlay holds the observer's shadows only, and every
+    // ancestor is `lite`: sampled on what y sees, with its own count (below).
+    const bool lite = M > 2 && !set.ancestor_samples.empty();
+    if (lite && set.ancestor_samples.size() != ancestors.size())
+      throw std::invalid_argument("mc-cv: one sample count per ancestor expected");
+    const std::vector<PieceShadows> shadows = M > 1 ? piece_shadows(s, pieces, k, x, lite ? std::vector<Vec3>{*y} : views)
+                                                    : std::vector<PieceShadows>(pieces.size());
+    auto is_lite = [&](std::size_t col) { return lite && col > 1; };
+    std::vector<Region> seen;  // lite: the regions y is taken to see (whole pieces too)
+    std::vector<ClippedPiece> seen_rings;
+    auto add_seen = [&](Region r, std::vector<Vec3> ring3) {
+      if (!lite || !E(r.piece, 1)) return;
+      ClippedPiece c;
+      c.ring3 = std::move(ring3);
+      seen_rings.push_back(std::move(c));
+      seen.push_back(std::move(r));
+    };
     std::vector<ShadowFragment> frags;
     for (std::size_t i = 0; i < pieces.size() && M > 1; ++i) {
       const ClippedPiece& P = pieces[i];
@@ -126,6 +154,7 @@ class McCv : public Estimator {
         for (std::size_t col = 1; col < M; ++col)
           if (E(i, col)) known[col] += P.factor, known_area[col] += P.area;
         if (whole) add_region({i, false, {}}, P.ring3);
+        add_seen({i, false, {}}, P.ring3);
         continue;
       }
       for (auto& fr : frags) {
@@ -147,9 +176,10 @@ class McCv : public Estimator {
           }
           known[col] += pv.factor, known_area[col] += pv.area;
         }
-        if (!any_hidden) continue;  // seen by every factor that holds area here: not sampled
         std::vector<Vec3> ring3;
         for (const auto& p : fr.ring) ring3.push_back(P.frame.lift(p));
+        if (lite && !hidden(r, 1)) add_seen(r, ring3);
+        if (!any_hidden) continue;  // seen by every factor that holds area here: not sampled
         add_region(std::move(r), std::move(ring3));
       }
     }
@@ -161,6 +191,7 @@ class McCv : public Estimator {
     // Row: the integrand (width W), then the region the point was drawn in.
     const std::size_t W = f.width(), RW = W + 1;
     std::vector<double> tab(rows * RW, 0.0);
+    const std::vector<unsigned char> no_ancestor(ancestors.size(), 0);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, 32), [&](const tbb::blocked_range<std::size_t>& br) {
       for (std::size_t row = br.begin(); row != br.end(); ++row) {
         double u1, u2;
@@ -169,7 +200,7 @@ class McCv : public Estimator {
         const std::size_t region = p.piece;
         p.piece = regions[region].piece;
         double* out = &tab[row * RW];
-        f.eval(p, out);
+        f.eval(p, out, lite && !regions[region].fragment ? no_ancestor.data() : nullptr);
         out[W] = double(region);
       }
     });
@@ -182,21 +213,70 @@ class McCv : public Estimator {
         for (std::size_t i = r * n; i < (r + 1) * n; ++i) {
           const double* row = &tab[i * RW];
           const Region& reg = regions[std::size_t(row[W])];
+          if (is_lite(col) && !reg.fragment) continue;  // lite: an ancestor's whole pieces are in its own table
           const bool vis = E(reg.piece, col) && !hidden(reg, col);
           sum += kernel ? row[col] - (vis ? row[2 * M + col] : 0.0) : row[M + col] - (vis ? 1.0 : 0.0);
         }
         return sum / double(n);
       });
     };
-    QueryEstimate e = new_estimate(pieces, rows);
+    // lite: ancestor j's residual K (V_y V_aj - E_j) on what y is taken to see, on the first m_j
+    // points of each of R replicates of a rotated Halton sequence (m_j = its samples / R).
+    const SurfaceSampler seen_sampler(seen_rings);
+    const double A_seen = seen_sampler.area();
+    std::vector<std::size_t> m(ancestors.size(), 0);
+    std::size_t m_max = 0;
+    if (lite && A_seen > 0)
+      for (std::size_t j = 0; j < m.size(); ++j) {
+        m[j] = std::max<std::size_t>(1, std::size_t(std::max(1, set.ancestor_samples[j])) / R);
+        m_max = std::max(m_max, m[j]);
+      }
+    std::vector<double> tab_a(R * m_max * RW, 0.0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, R * m_max, 32), [&](const tbb::blocked_range<std::size_t>& br) {
+      std::vector<unsigned char> active(ancestors.size());
+      for (std::size_t row = br.begin(); row != br.end(); ++row) {
+        const std::size_t i = row % m_max;
+        double u1, u2;
+        rotated_halton(row / m_max, i, set.seed, q, 4, u1, u2);
+        SurfacePoint p = seen_sampler.map(u1, u2);
+        const std::size_t region = p.piece;
+        p.piece = seen[region].piece;
+        for (std::size_t j = 0; j < m.size(); ++j) active[j] = i < m[j];
+        double* out = &tab_a[row * RW];
+        f.eval(p, out, active.data());
+        out[W] = double(region);
+      }
+    });
+    auto residual_seen = [&](std::size_t col, bool kernel) {
+      const std::size_t mj = m[col - 2];
+      return scaled_mean(A_seen, R, [&](std::size_t r) {
+        double sum = 0;
+        for (std::size_t i = r * m_max; i < r * m_max + mj; ++i) {
+          const double* row = &tab_a[i * RW];
+          sum += kernel ? row[col] - row[2 * M + col] : row[M + col] - double(E(seen[std::size_t(row[W])].piece, col));
+        }
+        return sum / double(mj);
+      });
+    };
+    auto total = [&](std::size_t col, bool kernel) {
+      Value d = rows ? residual(col, kernel) : Value{};
+      if (is_lite(col) && m_max > 0) {
+        const Value da = residual_seen(col, kernel);  // independent samples: variances add
+        d = {d.value + da.value, std::sqrt(d.stderr_ * d.stderr_ + da.stderr_ * da.stderr_)};
+      }
+      return d;
+    };
+    std::size_t drawn = rows;
+    for (std::size_t j = 0; j < m.size(); ++j) drawn += R * m[j];
+    QueryEstimate e = new_estimate(pieces, drawn);
     e.full = {f.unoccluded(0), 0.0};
     auto value = [&](std::size_t col) {
-      const Value d = rows ? residual(col, true) : Value{};
+      const Value d = total(col, true);
       return Value{known[col] + d.value, d.stderr_};
     };
     auto area = [&](std::size_t table_col) {  // the integrand's column M + f of factor f
       const std::size_t col = table_col - M;
-      return known_area[col] + (rows ? residual(col, false).value : 0.0);
+      return known_area[col] + total(col, false).value;
     };
     finish_estimate(e, M, value, area, t0);
     return e;

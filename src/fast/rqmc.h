@@ -31,4 +31,22 @@ inline void rotated_hammersley(std::size_t n, std::size_t r, std::size_t i, std:
   u2 = frac(radical_inverse2(std::uint32_t(i)) + uniform01(seed, q, 3, r));
 }
 
+/// The radical inverse of i in base 3, in [0, 1).
+inline double radical_inverse3(std::uint64_t i) {
+  double r = 0, f = 1.0 / 3.0;
+  for (; i > 0; i /= 3, f /= 3.0) r += f * double(i % 3);
+  return r;
+}
+
+/// Point i of replicate r of a rotated Halton sequence (bases 2, 3), rotation from streams
+/// (stream, stream + 1) of (seed, q, ., r). Unlike the Hammersley set, every prefix of it is
+/// well spread, so a factor may use its first m points of each replicate (each point is
+/// uniform: any subset is unbiased).
+inline void rotated_halton(std::size_t r, std::size_t i, std::uint64_t seed, std::uint64_t q, std::uint64_t stream,
+                           double& u1, double& u2) {
+  auto frac = [](double v) { return v - std::floor(v); };
+  u1 = frac(radical_inverse2(std::uint32_t(i)) + uniform01(seed, q, stream, r));
+  u2 = frac(radical_inverse3(i) + uniform01(seed, q, stream + 1, r));
+}
+
 }  // namespace vkd::fast

@@ -31,7 +31,7 @@ VisibilityIntegrand::VisibilityIntegrand(const EmbreeScene& rays, const std::vec
   }
 }
 
-void VisibilityIntegrand::eval(const SurfacePoint& s, double* out) const {
+void VisibilityIntegrand::eval(const SurfacePoint& s, double* out, const unsigned char* active) const {
   const double K = kernel_value(k_, {0, 0, 0}, s.local);
   const std::size_t M = m_, nv = views_.size();
   out[0] = K;
@@ -47,6 +47,10 @@ void VisibilityIntegrand::eval(const SurfacePoint& s, double* out) const {
   out[M + 1] = vy;
   out[2 * M + 1] = eo[0] ? 0 : K;
   for (std::size_t j = 1; j < nv; ++j) {
+    if (active && !active[j - 1]) {
+      out[1 + j] = out[M + 1 + j] = out[2 * M + 1 + j] = 0;
+      continue;
+    }
     const bool va = vy && !eo[j] && rays_.visible(views_[j], p, t);
     out[1 + j] = va ? K : 0;
     out[M + 1 + j] = va;

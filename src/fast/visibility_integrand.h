@@ -25,7 +25,9 @@ class VisibilityIntegrand {
   /// Values at one point, width() doubles: out[f] = K V_f, out[M + f] = V_f, out[2M + f] = K E_f
   /// where E_f = 1 unless the point's piece is seen edge-on from y (or a_j): K in units of 1.
   std::size_t width() const { return 3 * m_; }
-  void eval(const SurfacePoint& s, double* out) const;
+  /// `active` (one flag per ancestor, or null for all): an inactive ancestor's columns are 0 and
+  /// it casts no ray.
+  void eval(const SurfacePoint& s, double* out, const unsigned char* active = nullptr) const;
   /// Closed-form sum of the factors of the pieces not seen edge-on for factor f (the control
   /// variate of mc-cv: the factor as if nothing occluded).
   double unoccluded(std::size_t f) const { return unoccluded_[f]; }

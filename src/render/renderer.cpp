@@ -218,7 +218,7 @@ RenderResult render(const Case& c, const RenderCase& rc, const RenderSettings& s
   const auto& tris = c.scene.triangles;
   const fast::EmbreeScene rays(tris);  // the one Embree scene: camera rays, photons, reference, MC factors
   const ExactReference ref(c.scene);
-  const std::unique_ptr<Normalizer> norm = make_normalizer(ref, s.normalize, s.mc_samples, s.seed, &rays);
+  const std::unique_ptr<Normalizer> norm = make_normalizer(ref, s.normalize, s.mc_samples, s.seed, &rays, s.ancestor_samples);
   const ReuseNormalizer reuse(*norm, tris);
   View v{tris, rc, rays, rc.camera, rc.camera.position, long(rc.camera.width) * rc.camera.height, {}};
   // Progress: the hits and mask, the reference, then per pass its photons and each stage.

@@ -37,6 +37,7 @@ struct RenderSettings {
   bool auto_skip = false;          ///< every stage with the provable skips of stage_skips.h
   Normalization normalize = Normalization::McCv;
   int mc_samples = 512;            ///< per factor (Mc, McCv); >= 1
+  AncestorSamples ancestor_samples = AncestorSamples::Weighted;  ///< McCv's ancestor factors (mc_normalizer.h)
   long photons = 20000;            ///< light paths per pass; >= 1
   int iterations = 1;              ///< progressive passes; >= 1
   double alpha = 2.0 / 3.0;

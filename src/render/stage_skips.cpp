@@ -46,9 +46,11 @@ bool near_other_surface(const std::vector<Triangle>& tris, std::size_t tri, cons
 }
 
 Factors ReuseNormalizer::factors(const KernelBox& k, const Vec3& x, std::size_t tri, const std::optional<Vec3>& y,
-                                 bool need_observer, const std::vector<Vec3>& ancestors) const {
+                                 bool need_observer, const std::vector<Vec3>& ancestors,
+                                 const std::vector<double>& weights) const {
   std::vector<char> free(ancestors.size(), 0);
   std::vector<Vec3> ask;
+  std::vector<double> ask_weights;
   const int m = axis_plane(tris_[tri]);
   Vec3 blo, bhi;
   for (int d = 0; d < 3; ++d) {
@@ -63,9 +65,12 @@ Factors ReuseNormalizer::factors(const KernelBox& k, const Vec3& x, std::size_t 
       hi[d] = std::nextafter(std::max(x[d] + k.h[d], a[d]), HUGE_VAL);
     }
     free[j] = m >= 0 && a[m] != tris_[tri][0][m] && only_coplanar_in(tris_, tri, lo, hi, a, blo, bhi);
-    if (!free[j]) ask.push_back(a);
+    if (!free[j]) {
+      ask.push_back(a);
+      if (weights.size() == ancestors.size()) ask_weights.push_back(weights[j]);
+    }
   }
-  Factors f = base_.factors(k, x, tri, y, need_observer || !ancestors.empty(), ask);
+  Factors f = base_.factors(k, x, tri, y, need_observer || !ancestors.empty(), ask, ask_weights);
   Factors out = f;
   out.ancestors.clear();
   out.ancestors_stderr.clear();

@@ -33,7 +33,8 @@ class ReuseNormalizer : public Normalizer {
  public:
   ReuseNormalizer(const Normalizer& base, const std::vector<Triangle>& tris) : base_(base), tris_(tris) {}
   Factors factors(const KernelBox& k, const Vec3& x, std::size_t tri, const std::optional<Vec3>& y,
-                  bool need_observer, const std::vector<Vec3>& ancestors) const override;
+                  bool need_observer, const std::vector<Vec3>& ancestors,
+                  const std::vector<double>& weights = {}) const override;
   const char* name() const override { return base_.name(); }
   mutable std::atomic<long> reused{0}, total{0};
 

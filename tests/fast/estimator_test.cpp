@@ -117,7 +117,9 @@ std::vector<fast::Value> values(const fast::QueryEstimate& e) {
   return v;
 }
 
-void check_unbiased(const std::string& method, const TestCase& c) {
+// `ancestor_samples` > 0: mc-cv's weighted mode, ancestor j drawing (j + 1) times that many samples.
+// `error_bars` false: the mean alone (against the seeds' own spread), not the claimed stderr.
+void check_unbiased(const std::string& method, const TestCase& c, int ancestor_samples = 0, bool error_bars = true) {
   const auto exact = exact_factors(c);
   fast::EmbreeScene rays(c.scene.triangles);
   const fast::FastScene fs{c.scene.triangles, rays};
@@ -130,12 +132,16 @@ void check_unbiased(const std::string& method, const TestCase& c) {
     std::vector<double> sum(nf, 0), sum2(nf, 0), z2(nf, 0);
     std::vector<int> zero_se(nf, 0);
     for (int s = 0; s < seeds; ++s) {
-      auto v = values(est->estimate(fs, c.k, q.x, c.y, q.ancestors, qi, {512, std::uint64_t(s)}));
+      fast::EstimatorSettings set{512, std::uint64_t(s)};
+      for (std::size_t j = 0; ancestor_samples > 0 && j < q.ancestors.size(); ++j)
+        set.ancestor_samples.push_back(int(j + 1) * ancestor_samples);
+      auto v = values(est->estimate(fs, c.k, q.x, c.y, q.ancestors, qi, set));
       REQUIRE(v.size() == nf);
       for (std::size_t f = 0; f < nf; ++f) {
         const double e = exact[qi].f[f];
         sum[f] += v[f].value;
         sum2[f] += v[f].value * v[f].value;
+        if (!error_bars) continue;
         if (v[f].stderr_ > 0)
           z2[f] += std::pow((v[f].value - e) / v[f].stderr_, 2);
         else {
@@ -157,6 +163,10 @@ void check_unbiased(const std::string& method, const TestCase& c) {
         std::printf("%-14s %-15s q%zu f%zu exact %.6g  (mean-exact)/se %+.2f  mean z^2 %.3f%s\n", method.c_str(),
                     c.name.c_str(), qi, f, e, se_mean > 0 ? (mean - e) / se_mean : 0.0,
                     z2[f] / std::max(1, seeds - zero_se[f]), zero_se[f] == seeds ? "  (zero stderr: exact)" : "");
+      if (!error_bars) {
+        CHECK(std::fabs(mean - e) <= 4 * se_mean + 1e-12 * std::fabs(e));
+        continue;
+      }
       if (zero_se[f] == seeds) continue;  // checked exactly above
       REQUIRE(zero_se[f] == 0);           // mixed zero/nonzero stderr would be dishonest here
       CHECK(std::fabs(mean - e) <= 4 * se_mean);
@@ -175,6 +185,14 @@ TEST_CASE("stochastic estimators are unbiased with honest stderr on occluded cas
     for (const auto& c : cases) {
       SECTION(m + " on " + c.name) { check_unbiased(m, c); }
     }
+}
+
+TEST_CASE("mc-cv with per-ancestor sample counts (VONOVANA's) is unbiased with honest stderr", "[fast][statistics]") {
+  // Every ancestor sampled on what y sees, 256 and 512 samples (two ancestors), and 32 (the fewest).
+  for (const auto& c : {floor_occluder(), wall_on_floor(), random_soup(), grazing()}) {
+    SECTION(c.name) { check_unbiased("mc-cv", c, 256); }
+    SECTION(c.name + ", 32 samples: unbiased") { check_unbiased("mc-cv", c, 32, false); }
+  }
 }
 
 TEST_CASE("mc-cv is exact with zero stderr when nothing is occluded", "[fast]") {

@@ -16,7 +16,7 @@ namespace {
 struct RenderOptions {
   std::string case_path, out;
   std::string stages = "none,VO,VONO,VONOVA,VONOVANA";
-  std::string normalize = "mc-cv", light = "all", reference = "auto", coplanar = "blind";
+  std::string normalize = "mc-cv", light = "all", reference = "auto", coplanar = "blind", ancestor_samples = "weighted";
   long photons = 20000;
   int iterations = 1, samples = 512, reference_samples = 256, threads = 0;
   std::uint64_t seed = 0;
@@ -43,6 +43,7 @@ int run_render(const RenderOptions& o) {
   else s.stages = parse_stages(o.stages);
   s.normalize = parse_choice("--normalize", o.normalize, kNormalizationNames);
   s.mc_samples = o.samples;
+  s.ancestor_samples = parse_choice("--ancestor-samples", o.ancestor_samples, kAncestorSamplesNames);
   s.photons = o.photons;
   s.iterations = o.iterations;
   s.seed = o.seed;
@@ -72,6 +73,9 @@ Command add_render(CLI::App& app) {
   sub->add_option("--stages", o->stages, "comma-separated none,VO,VONO,VONOVA,VONOVANA, or auto (all, provable skips)");
   sub->add_option("--normalize", o->normalize, "exact | mc | mc-cv (default mc-cv)");
   sub->add_option("--samples", o->samples, "Monte Carlo samples per factor (mc, mc-cv; default 512)");
+  sub->add_option("--ancestor-samples", o->ancestor_samples,
+                  "weighted (default): mc-cv's VONOVANA factors share 2N samples by their photons' weight (at least "
+                  "32 each), observer's shadows as control | full: N samples and its own shadows per ancestor");
   sub->add_option("--photons", o->photons, "light paths per pass (default 20000)");
   sub->add_option("--iterations", o->iterations, "progressive passes (default 1), alpha = 2/3");
   sub->add_option("--seed", o->seed, "seed (default 0)");

@@ -1,0 +1,128 @@
+// shadow_regions: the double-precision shadows of mc-cv against analytic shadows (a square
+// occluder over a floor, central projection by hand), and the overlay's fragments against the
+// areas of overlapping squares (inclusion-exclusion); budgets refuse as documented.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "fast/embree_scene.h"
+#include "fast/shadow_regions.h"
+#include "../test_util.h"
+#include "vkd/split_visibility.h"
+
+using namespace vkd;
+
+namespace {
+
+double ring3_area(const std::vector<Vec3>& r) {
+  Vec3 s{0, 0, 0};
+  for (std::size_t e = 1; e + 1 < r.size(); ++e) s = s + cross(r[e] - r[0], r[e + 1] - r[0]);
+  return 0.5 * std::sqrt(dot(s, s));
+}
+
+// A piece in the plane z = 0 over the square [-1, 1]^2 (frame: projection on x, y).
+ClippedPiece square_piece() {
+  ClippedPiece p;
+  p.frame.init({{{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}}});
+  p.ring = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+  for (const auto& q : p.ring) p.ring3.push_back(p.frame.lift(q));
+  p.area = 4;
+  return p;
+}
+
+std::vector<Vec3> square3(double x0, double y0, double x1, double y1) {
+  return {{x0, y0, 0}, {x1, y0, 0}, {x1, y1, 0}, {x0, y1, 0}};
+}
+
+}  // namespace
+
+TEST_CASE("piece_shadows: a square occluder's shadow on a floor is its central projection", "[fast][shadows]") {
+  // floor z = 0, square of half-size 1/8 at z = 3/2, viewpoint (0.1, -0.05, 3): the shadow is the
+  // square scaled by 3 / (3 - 3/2) = 2 about the viewpoint's foot, i.e. [c - 1/4, c + 1/4]^2 with
+  // c = v_xy + 2 (0 - v_xy) = -v_xy.
+  std::vector<Triangle> tris = test::rect_z(-4, 4, -4, 4, 0);
+  const auto occ = test::rect_z(-0.125, 0.125, -0.125, 0.125, 1.5);
+  tris.insert(tris.end(), occ.begin(), occ.end());
+  fast::EmbreeScene rays(tris);
+  const fast::FastScene s{tris, rays};
+  const KernelBox k{{0.5, 0.5, 0.5}};
+  const Vec3 x{0, 0, 0}, v{0.1, -0.05, 3};
+  const auto pieces = fast::box_pieces(s, k, x);
+  REQUIRE(pieces.size() == 2);  // the floor's two triangles
+  const auto sh = fast::piece_shadows(s, pieces, k, x, {v});
+  double area = 0;
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    CHECK_FALSE(sh[i].whole);
+    std::vector<fast::ShadowFragment> frags;
+    REQUIRE(fast::shadow_overlay(pieces[i], sh[i], frags));
+    for (const auto& f : frags) {
+      std::vector<Vec3> r3;
+      for (const auto& p : f.ring) r3.push_back(pieces[i].frame.lift(p));
+      if (f.views.empty()) continue;
+      CHECK(f.views == std::vector<std::uint32_t>{0});
+      area += ring3_area(r3);
+      for (const auto& p : r3) {  // inside [-v - 1/4, -v + 1/4]
+        CHECK(std::fabs(p[0] + v[0]) <= 0.25 + 1e-14);
+        CHECK(std::fabs(p[1] + v[1]) <= 0.25 + 1e-14);
+      }
+    }
+  }
+  CHECK(area == Approx(0.25).epsilon(1e-13));
+  // Seen from below the floor's plane the occluder casts nothing (it is behind the receiver),
+  // and seen edge-on (in the floor's plane) the pieces hold nothing.
+  const auto below = fast::piece_shadows(s, pieces, k, x, {Vec3{0, 0, -2}});
+  const auto edge_on = fast::piece_shadows(s, pieces, k, x, {Vec3{3, 0, 0}});
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    CHECK(below[i].rings.empty());
+    CHECK(edge_on[i].rings.empty());
+  }
+  // A candidate budget of 0 makes every piece whole.
+  const auto tight = fast::piece_shadows(s, pieces, k, x, {v}, 0);
+  for (const auto& p : tight) CHECK(p.whole);
+}
+
+TEST_CASE("shadow_overlay: fragments partition the piece, labelled by inclusion-exclusion", "[fast][shadows]") {
+  const ClippedPiece P = square_piece();
+  struct Case {
+    std::vector<std::vector<Vec3>> rings;
+    std::vector<std::uint32_t> view;
+  };
+  // Squares A (view 0), B (view 1), C (view 0, overlapping A: the same view adds no split).
+  const auto A = square3(-0.5, -0.5, 0.3, 0.3), B = square3(-0.1, -0.2, 0.7, 0.9), C = square3(0.1, 0.1, 0.4, 0.5);
+  fast::PieceShadows sh;
+  sh.rings = {A, B, C};
+  sh.view = {0, 1, 0};
+  std::vector<fast::ShadowFragment> frags;
+  REQUIRE(fast::shadow_overlay(P, sh, frags));
+  double none = 0, only0 = 0, only1 = 0, both = 0, total = 0;
+  for (const auto& f : frags) {
+    const double a = 0.5 * ring_area2(f.ring);
+    CHECK(a > 0);
+    total += a;
+    if (f.views.empty()) none += a;
+    else if (f.views == std::vector<std::uint32_t>{0}) only0 += a;
+    else if (f.views == std::vector<std::uint32_t>{1}) only1 += a;
+    else if (f.views == std::vector<std::uint32_t>{0, 1}) both += a;
+    else FAIL("unexpected label");
+  }
+  // view 0 covers A u C: A = 0.64, C \ A = 0.3 * 0.4 - 0.2 * 0.2 = 0.08; view 1 covers B = 0.88.
+  // A n B = [-0.1, 0.3] x [-0.2, 0.3] = 0.2; (C \ A) n B = C \ A (C lies in B) = 0.08.
+  const double U0 = 0.64 + 0.08, U1 = 0.88, I = 0.2 + 0.08;
+  CHECK(total == Approx(4).epsilon(1e-14));
+  CHECK(both == Approx(I).epsilon(1e-14));
+  CHECK(only0 == Approx(U0 - I).epsilon(1e-14));
+  CHECK(only1 == Approx(U1 - I).epsilon(1e-14));
+  CHECK(none == Approx(4 - (U0 + U1 - I)).epsilon(1e-14));
+  // A shadow reaching outside the piece is clipped to it.
+  fast::PieceShadows big;
+  big.rings = {square3(0.5, 0.5, 3, 3)};
+  big.view = {0};
+  REQUIRE(fast::shadow_overlay(P, big, frags));
+  double hidden = 0;
+  for (const auto& f : frags)
+    if (!f.views.empty()) hidden += 0.5 * ring_area2(f.ring);
+  CHECK(hidden == Approx(0.25).epsilon(1e-14));
+  // Budgets: fewer fragments or splits than needed refuse.
+  CHECK_FALSE(fast::shadow_overlay(P, sh, frags, 2));
+  CHECK_FALSE(fast::shadow_overlay(P, sh, frags, 2048, 1));
+}
