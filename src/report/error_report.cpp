@@ -208,26 +208,41 @@ std::string report_md(const Report& r, const ReportSettings& s) {
   o << "# vkd report: error against run time\n\n"
     << "Relative RMSE over " << s.seeds << " seeds, pooled (root mean square) over each case's queries and factors "
     << "with a non-zero exact value; time is wall-clock seconds per query (mean over seeds). The ratio "
-    << "RMSE / claimed stderr should be close to 1 for an honest error bar. The deterministic methods "
+    << "RMSE / claimed stderr should be close to 1 for an honest error bar. The gain over mc at equal time is "
+    << "sqrt(rmse_mc^2 t_mc / (rmse^2 t)) at the same sample count (the pooled relative RMSE and time "
+    << "above). The deterministic methods "
     << "(samples \"-\"), run once per query, follow: float-split (double-precision splitting; its error "
     << "|value - exact| / |exact|, pooled the same way over the queries without failures; time: median "
     << "of " << kFloatSplitRuns << " runs) and exact (the reference: error 0 by definition; time: the exact "
     << "computation, rounding to double included).\n\n";
   for (const auto& [cname, et] : r.exact_time_s) {
     o << "## " << cname << "\n\nExact method: " << g4(et) << " s per query.\n\n";
-    o << "| estimator | samples | rel. RMSE | RMSE / claimed stderr | s per query |\n|---|---:|---:|---:|---:|\n";
+    o << "| estimator | samples | rel. RMSE | RMSE / claimed stderr | s per query | gain over mc at equal time |\n"
+      << "|---|---:|---:|---:|---:|---:|\n";
+    struct Pooled {
+      double rel = NAN, ratio = NAN, t = NAN;
+    };
+    auto pooled = [&](const std::string& est, int n) {
+      double rel2 = 0, ratio = 0, t = 0;
+      int nrel = 0, nratio = 0, nt = 0;
+      for (const auto& x : r.rows) {
+        if (x.case_name != cname || x.estimator != est || x.samples != n) continue;
+        if (std::isfinite(x.rel_rmse)) rel2 += x.rel_rmse * x.rel_rmse, ++nrel;
+        if (x.mean_stderr > 0) ratio += x.rmse / x.mean_stderr, ++nratio;
+        if (x.factor == "full") t += x.time_s, ++nt;
+      }
+      return Pooled{nrel ? std::sqrt(rel2 / nrel) : NAN, nratio ? ratio / nratio : NAN, nt ? t / nt : NAN};
+    };
     for (const auto& est : s.estimators)
       for (int n : s.samples) {
-        double rel2 = 0, ratio = 0, t = 0;
-        int nrel = 0, nratio = 0, nt = 0;
-        for (const auto& x : r.rows) {
-          if (x.case_name != cname || x.estimator != est || x.samples != n) continue;
-          if (std::isfinite(x.rel_rmse)) rel2 += x.rel_rmse * x.rel_rmse, ++nrel;
-          if (x.mean_stderr > 0) ratio += x.rmse / x.mean_stderr, ++nratio;
-          if (x.factor == "full") t += x.time_s, ++nt;
-        }
-        o << "| " << est << " | " << n << " | " << (nrel ? g4(std::sqrt(rel2 / nrel)) : "n/a") << " | "
-          << (nratio ? g4(ratio / nratio) : "(zero stderr)") << " | " << (nt ? g4(t / nt) : "n/a") << " |\n";
+        const Pooled p = pooled(est, n), mc = pooled("mc", n);
+        // sqrt(rmse_mc^2 t_mc / (rmse^2 t)): the error ratio once both run for the same time
+        std::string gain = "n/a";
+        if (std::isfinite(mc.rel) && std::isfinite(mc.t) && std::isfinite(p.rel) && std::isfinite(p.t))
+          gain = p.rel > 0 && p.t > 0 ? g4(std::sqrt(mc.rel * mc.rel * mc.t / (p.rel * p.rel * p.t))) : "inf (error 0)";
+        o << "| " << est << " | " << n << " | " << (std::isfinite(p.rel) ? g4(p.rel) : "n/a") << " | "
+          << (std::isfinite(p.ratio) ? g4(p.ratio) : "(zero stderr)") << " | " << (std::isfinite(p.t) ? g4(p.t) : "n/a")
+          << " | " << gain << " |\n";
       }
     std::string failure_notes;
     for (const auto& m : report_deterministic_methods()) {
@@ -246,7 +261,7 @@ std::string report_md(const Report& r, const ReportSettings& s) {
       std::string rel = nrel ? g4(std::sqrt(rel2 / nrel)) : "n/a";
       if (m == "exact") rel += " (reference)";
       if (!failed.empty()) rel += " (" + std::to_string(failed.size()) + " of " + std::to_string(nt) + " queries failed)";
-      o << "| " << m << " | - | " << rel << " | (deterministic) | " << g4(t / nt) << " |\n";
+      o << "| " << m << " | - | " << rel << " | (deterministic) | " << g4(t / nt) << " | - |\n";
       for (const auto& [qi, what] : failed) failure_notes += "- " + m + ", query " + std::to_string(qi) + ": " + what + "\n";
     }
     if (!failure_notes.empty()) o << "\nFailed queries (left out of the pooled error):\n\n" << failure_notes;
