@@ -4,7 +4,8 @@ error-against-time plot): a small run (2 seeds, 16 samples) on cases/default and
 writes, after the stochastic rows (unchanged), one float-split and one exact row per case, query and
 factor; exact's error is 0, float-split's is below 1e-12 on cases/occlusion (closed forms, split
 exactly in double), report.md has both rows, and the plot script draws the points, also when
-float-split failed on some or all queries of a case. Times are written, never asserted.
+float-split failed on some or all queries of a case; and on the occluded cases mc-cv's error is at
+least 3 times below mc's at 1024 samples. Times are written, never asserted.
 Usage: report_cli_test.py PATH_TO_VKD SOURCE_DIR"""
 import csv, json, os, shutil, subprocess, sys
 
@@ -102,6 +103,27 @@ for what, bad_queries in (('one query', {0}), ('every query', None)):
                        capture_output=True, text=True, timeout=300)
     check('plot_report.py runs with float-split failed on %s' % what, r.returncode == 0 and is_png(png),
           r.stderr[-600:])
+
+# mc-cv against mc and mc-stratified at the same sample count (errors, not times): on the
+# repository's occluded cases, 1024 samples over 8 seeds, its pooled relative RMSE is at least 3
+# times below mc's and not above mc-stratified's (its shadow fragments make it exact up to rounding
+# here), and report.md gives every estimator's gain over mc at equal time.
+occluded = [os.path.join(src, 'cases', c, 'case.json') for c in ('default', 'half', 'occlusion', 'shutter')]
+out2 = os.path.join(tmp, 'rep2')
+r = subprocess.run([vkd, 'report'] + occluded + ['--out', out2, '--seeds', '8', '--samples', '1024', '--threads', '1'],
+                   capture_output=True, text=True, timeout=600)
+check('report runs on the occluded cases', r.returncode == 0, r.stderr[-600:])
+rows2 = [x for x in csv.DictReader(open(os.path.join(out2, 'report.csv'))) if x['kind'] == 'stochastic']
+for c in occluded:
+    def pooled(est):
+        v = [float(x['rel_rmse']) for x in rows2 if x['case'] == c and x['estimator'] == est and x['rel_rmse'] != '']
+        return (sum(e * e for e in v) / len(v)) ** 0.5
+    mc, st, cv = pooled('mc'), pooled('mc-stratified'), pooled('mc-cv')
+    name = os.path.basename(os.path.dirname(c))
+    check('%s: mc-cv rel. RMSE %.3g <= mc %.3g / 3 and <= mc-stratified %.3g' % (name, cv, mc, st),
+          cv <= mc / 3 and cv <= st)
+md2 = open(os.path.join(out2, 'report.md')).read()
+check('report.md has the gain column', '| gain over mc at equal time |' in md2 and '| mc | 1024 |' in md2)
 
 shutil.rmtree(tmp)
 T.finish()
