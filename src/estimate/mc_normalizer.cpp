@@ -1,7 +1,5 @@
 #include "estimate/mc_normalizer.h"
 
-#include <algorithm>
-#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -35,18 +33,6 @@ std::unique_ptr<Normalizer> make_normalizer(const ExactReference& ref, Normaliza
   return std::make_unique<McNormalizer>(ref, n, samples, seed, rays, ancestors);
 }
 
-std::vector<int> ancestor_samples(const std::vector<double>& weights, std::size_t count, int samples) {
-  if (weights.size() != count || count == 0) return {};
-  double total = 0;
-  for (double w : weights) total += std::max(0.0, w);
-  std::vector<int> n(count, std::min(samples, kMinAncestorSamples));
-  if (!(total > 0)) return n;
-  const double budget = 2.0 * double(samples);
-  for (std::size_t j = 0; j < count; ++j)
-    n[j] = int(std::clamp(std::ceil(budget * std::max(0.0, weights[j]) / total), double(n[j]), double(std::max(samples, n[j]))));
-  return n;
-}
-
 Factors McNormalizer::factors(const KernelBox& k, const Vec3& x, std::size_t tri, const std::optional<Vec3>& y,
                               bool need_observer, const std::vector<Vec3>& ancestors,
                                  const std::vector<double>& weights) const {
@@ -66,8 +52,9 @@ Factors McNormalizer::factors(const KernelBox& k, const Vec3& x, std::size_t tri
   }
   fast::FastScene s{ref_.scene().triangles, *rays_};
   fast::EstimatorSettings set = set_;
-  if (method_ == Normalization::McCv && ancestor_samples_ == AncestorSamples::Weighted)
-    set.ancestor_samples = ancestor_samples(weights, ancestors.size(), set_.samples);
+  if (method_ == Normalization::McCv && ancestor_samples_ == AncestorSamples::Weighted &&
+      weights.size() == ancestors.size())
+    set.ancestor_weights = weights;
   fast::QueryEstimate e = est_->estimate(s, k, x, y, ancestors, key, set);
   f.observer = e.observer->value;
   f.observer_stderr = e.observer->stderr_;

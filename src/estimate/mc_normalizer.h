@@ -36,17 +36,6 @@ class McNormalizer : public Normalizer {
   AncestorSamples ancestor_samples_ = AncestorSamples::Weighted;
 };
 
-/// The fewest samples an ancestor factor gets from ancestor_samples (two per replicate of mc-cv).
-constexpr int kMinAncestorSamples = 32;
-
-/// How mc-cv's samples are spent on the ancestor factors of one point (VONOVANA): ancestor j of
-/// weight w_j (its photons' K P, what F(V(y, x, a_j)) divides) gets n_j = ceil(2 N w_j / sum w),
-/// at least min(N, kMinAncestorSamples) and at most N (N = `samples`, the observer's count). The
-/// estimate's variance from the factors is about sum_j w_j^2 var(F_j) / F_j^4, var(F_j) ~ 1 / n_j;
-/// for factors of one size, n_j proportional to w_j minimizes it for a budget of 2 N samples. Empty
-/// when `weights` does not give one weight per ancestor (every factor then gets N).
-std::vector<int> ancestor_samples(const std::vector<double>& weights, std::size_t count, int samples);
-
 /// The normalizer `n`: Exact (ExactNormalizer, the reference) or a Monte Carlo one (Mc, McCv:
 /// McNormalizer with `samples` per factor, `seed`, and the Embree scene `rays` when one is shared).
 /// The one place where vkd estimate and vkd render choose their factors.

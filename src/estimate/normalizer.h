@@ -22,8 +22,9 @@ constexpr const char* normalization_name(Normalization n) {
   return "?";
 }
 
-/// How mc-cv spends samples on ancestor factors: by weight (ancestor_samples in mc_normalizer.h: the default)
-/// or N each, with each ancestor's own shadows (the `vkd factor` estimator as is).
+/// How mc-cv spends samples on ancestor factors: by their weights in the estimate (a pilot, then
+/// a budget of 2N where it reduces the variance most: EstimatorSettings::ancestor_weights, the
+/// default) or N each, with each ancestor's own shadows (the `vkd factor` estimator as is).
 enum class AncestorSamples { Weighted, Full };
 constexpr std::array<std::pair<const char*, AncestorSamples>, 2> kAncestorSamplesNames = {
     {{"weighted", AncestorSamples::Weighted}, {"full", AncestorSamples::Full}}};

@@ -24,11 +24,14 @@ struct EstimatorSettings {
   EstimatorSettings(int samples_ = 512, std::uint64_t seed_ = 0) : samples(samples_), seed(seed_) {}
   int samples = 512;
   std::uint64_t seed = 0;
-  /// Samples per ancestor factor, one per ancestor (empty: `samples` each, every factor alike).
-  /// mc-cv with counts: the ancestors' own shadows are not computed and each ancestor factor is
-  /// the observer's corrected on its own samples (the normalization of a render's VONOVANA,
-  /// where every photon brings its ancestor; McNormalizer sets them by each one's weight).
-  std::vector<int> ancestor_samples;
+  /// What each ancestor factor weighs in the estimate (one per ancestor: its photons' K P), or
+  /// empty. Given, mc-cv spends its ancestor samples by them (the normalization of a render's
+  /// VONOVANA, where every photon brings its own ancestor): `ancestor_pilot` samples each, then
+  /// `ancestor_budget` more (negative: 2 `samples`) shared where they reduce the estimate's
+  /// variance most (mc_cv.cpp); every ancestor is then sampled on what the observer sees.
+  std::vector<double> ancestor_weights;
+  int ancestor_pilot = 128;
+  int ancestor_budget = -1;
 };
 
 /// One factor with its claimed standard error (same units: area).

@@ -131,9 +131,9 @@ class McCv : public Estimator {
     };
     // With per-ancestor sample counts the overlay holds the observer's shadows only, and every
     // ancestor is `lite`: sampled on what y sees, with its own count (below).
-    const bool lite = M > 2 && !set.ancestor_samples.empty();
-    if (lite && set.ancestor_samples.size() != ancestors.size())
-      throw std::invalid_argument("mc-cv: one sample count per ancestor expected");
+    const bool lite = M > 2 && !set.ancestor_weights.empty();
+    if (lite && set.ancestor_weights.size() != ancestors.size())
+      throw std::invalid_argument("mc-cv: one weight per ancestor expected");
     const std::vector<PieceShadows> shadows = M > 1 ? piece_shadows(s, pieces, k, x, lite ? std::vector<Vec3>{*y} : views)
                                                     : std::vector<PieceShadows>(pieces.size());
     auto is_lite = [&](std::size_t col) { return lite && col > 1; };
@@ -221,43 +221,73 @@ class McCv : public Estimator {
       });
     };
     // lite: ancestor j's residual K (V_y V_aj - E_j) on what y is taken to see, on the first m_j
-    // points of each of R replicates of a rotated Halton sequence (m_j = its samples / R).
+    // points of each of R replicates of a rotated Halton sequence.
     const SurfaceSampler seen_sampler(seen_rings);
     const double A_seen = seen_sampler.area();
+    // Ancestor j's points per replicate: a pilot m0 each, then the budget where it reduces the
+    // estimate's variance sum_j w_j^2 var(F_j) / F_j^4 most: with var(F_j) = s_j^2 / n_j (s_j the
+    // per-sample spread), n_j proportional to w_j s_j / F_j^2 minimizes it (Neyman allocation),
+    // from the pilot's F_j and s_j (floored: s_j >= F_j / 10 where the pilot saw no spread,
+    // F_j >= F_y / 20), each ancestor at most `samples`. The pilot decides the allocation, so the
+    // later points are not independent of it: a bias of second order, where the pilot is unlucky.
     std::vector<std::size_t> m(ancestors.size(), 0);
     std::size_t m_max = 0;
-    if (lite && A_seen > 0)
-      for (std::size_t j = 0; j < m.size(); ++j) {
-        m[j] = std::max<std::size_t>(1, std::size_t(std::max(1, set.ancestor_samples[j])) / R);
-        m_max = std::max(m_max, m[j]);
-      }
-    std::vector<double> tab_a(R * m_max * RW, 0.0);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, R * m_max, 32), [&](const tbb::blocked_range<std::size_t>& br) {
-      std::vector<unsigned char> active(ancestors.size());
-      for (std::size_t row = br.begin(); row != br.end(); ++row) {
-        const std::size_t i = row % m_max;
-        double u1, u2;
-        rotated_halton(row / m_max, i, set.seed, q, 4, u1, u2);
-        SurfacePoint p = seen_sampler.map(u1, u2);
-        const std::size_t region = p.piece;
-        p.piece = seen[region].piece;
-        for (std::size_t j = 0; j < m.size(); ++j) active[j] = i < m[j];
-        double* out = &tab_a[row * RW];
-        f.eval(p, out, active.data());
-        out[W] = double(region);
-      }
-    });
+    const std::size_t m0 = std::max<std::size_t>(1, std::size_t(std::max(1, set.ancestor_pilot)) / R);
+    const std::size_t m_cap = std::max(m0, n);
+    if (lite && A_seen > 0) m.assign(ancestors.size(), m0), m_max = m0;
+    std::vector<double> tab_a(m_max > 0 ? R * m_cap * RW : 0, 0.0);
+    // Fills the points [from, to) of each replicate, ancestor j where i < m[j].
+    auto fill = [&](std::size_t from, std::size_t to) {
+      const std::size_t span = to - from;
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, R * span, 32), [&](const tbb::blocked_range<std::size_t>& br) {
+        std::vector<unsigned char> active(ancestors.size());
+        for (std::size_t t = br.begin(); t != br.end(); ++t) {
+          const std::size_t r = t / span, i = from + t % span;
+          double u1, u2;
+          rotated_halton(r, i, set.seed, q, 4, u1, u2);
+          SurfacePoint p = seen_sampler.map(u1, u2);
+          const std::size_t region = p.piece;
+          p.piece = seen[region].piece;
+          for (std::size_t j = 0; j < m.size(); ++j) active[j] = i < m[j];
+          double* out = &tab_a[(r * m_cap + i) * RW];
+          f.eval(p, out, active.data());
+          out[W] = double(region);
+        }
+      });
+    };
     auto residual_seen = [&](std::size_t col, bool kernel) {
       const std::size_t mj = m[col - 2];
       return scaled_mean(A_seen, R, [&](std::size_t r) {
         double sum = 0;
-        for (std::size_t i = r * m_max; i < r * m_max + mj; ++i) {
+        for (std::size_t i = r * m_cap; i < r * m_cap + mj; ++i) {
           const double* row = &tab_a[i * RW];
           sum += kernel ? row[col] - row[2 * M + col] : row[M + col] - double(E(seen[std::size_t(row[W])].piece, col));
         }
         return sum / double(mj);
       });
     };
+    if (m_max > 0) {
+      fill(0, m0);
+      const double Fy = known[1] + (rows ? residual(1, true).value : 0.0);
+      std::vector<double> score(ancestors.size(), 0.0);
+      double score_sum = 0;
+      for (std::size_t j = 0; j < ancestors.size(); ++j) {
+        const std::size_t col = 2 + j;
+        const Value d = residual_seen(col, true);
+        const double Fj = std::max(known[col] + d.value, Fy / 20);
+        const double sj = std::max(d.stderr_ * std::sqrt(double(R * m0)), Fj / 10);
+        score[j] = Fj > 0 ? std::max(0.0, set.ancestor_weights[j]) * sj / (Fj * Fj) : 0.0;
+        score_sum += score[j];
+      }
+      const double budget = double(set.ancestor_budget < 0 ? 2 * set.samples : set.ancestor_budget) / double(R);
+      if (score_sum > 0 && budget > 0) {
+        for (std::size_t j = 0; j < m.size(); ++j) {
+          m[j] = std::min(m_cap, m0 + std::size_t(std::ceil(budget * score[j] / score_sum)));
+          m_max = std::max(m_max, m[j]);
+        }
+        if (m_max > m0) fill(m0, m_max);
+      }
+    }
     auto total = [&](std::size_t col, bool kernel) {
       Value d = rows ? residual(col, kernel) : Value{};
       if (is_lite(col) && m_max > 0) {

@@ -117,9 +117,9 @@ std::vector<fast::Value> values(const fast::QueryEstimate& e) {
   return v;
 }
 
-// `ancestor_samples` > 0: mc-cv's weighted mode, ancestor j drawing (j + 1) times that many samples.
+// `pilot` > 0: mc-cv's weighted mode (ancestor j of weight j + 1), that pilot and `budget` more.
 // `error_bars` false: the mean alone (against the seeds' own spread), not the claimed stderr.
-void check_unbiased(const std::string& method, const TestCase& c, int ancestor_samples = 0, bool error_bars = true) {
+void check_unbiased(const std::string& method, const TestCase& c, int pilot = 0, int budget = 0, bool error_bars = true) {
   const auto exact = exact_factors(c);
   fast::EmbreeScene rays(c.scene.triangles);
   const fast::FastScene fs{c.scene.triangles, rays};
@@ -133,8 +133,9 @@ void check_unbiased(const std::string& method, const TestCase& c, int ancestor_s
     std::vector<int> zero_se(nf, 0);
     for (int s = 0; s < seeds; ++s) {
       fast::EstimatorSettings set{512, std::uint64_t(s)};
-      for (std::size_t j = 0; ancestor_samples > 0 && j < q.ancestors.size(); ++j)
-        set.ancestor_samples.push_back(int(j + 1) * ancestor_samples);
+      for (std::size_t j = 0; pilot > 0 && j < q.ancestors.size(); ++j) set.ancestor_weights.push_back(double(j + 1));
+      set.ancestor_pilot = pilot;
+      set.ancestor_budget = budget;
       auto v = values(est->estimate(fs, c.k, q.x, c.y, q.ancestors, qi, set));
       REQUIRE(v.size() == nf);
       for (std::size_t f = 0; f < nf; ++f) {
@@ -188,10 +189,12 @@ TEST_CASE("stochastic estimators are unbiased with honest stderr on occluded cas
 }
 
 TEST_CASE("mc-cv with per-ancestor sample counts (VONOVANA's) is unbiased with honest stderr", "[fast][statistics]") {
-  // Every ancestor sampled on what y sees, 256 and 512 samples (two ancestors), and 32 (the fewest).
+  // Every ancestor sampled on what y sees: 256 samples each, no adaptive budget (error bars
+  // checked); a pilot of 32 and a budget of 1024 spent by the pilot (the mean alone: the
+  // allocation depends on the pilot, and few samples on a rare occlusion underestimate the spread).
   for (const auto& c : {floor_occluder(), wall_on_floor(), random_soup(), grazing()}) {
-    SECTION(c.name) { check_unbiased("mc-cv", c, 256); }
-    SECTION(c.name + ", 32 samples: unbiased") { check_unbiased("mc-cv", c, 32, false); }
+    SECTION(c.name) { check_unbiased("mc-cv", c, 256, 0); }
+    SECTION(c.name + ", pilot and budget: unbiased") { check_unbiased("mc-cv", c, 32, 1024, false); }
   }
 }
 

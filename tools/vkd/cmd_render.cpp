@@ -74,8 +74,9 @@ Command add_render(CLI::App& app) {
   sub->add_option("--normalize", o->normalize, "exact | mc | mc-cv (default mc-cv)");
   sub->add_option("--samples", o->samples, "Monte Carlo samples per factor (mc, mc-cv; default 512)");
   sub->add_option("--ancestor-samples", o->ancestor_samples,
-                  "weighted (default): mc-cv's VONOVANA factors share 2N samples by their photons' weight (at least "
-                  "32 each), observer's shadows as control | full: N samples and its own shadows per ancestor");
+                  "weighted (default): mc-cv's VONOVANA factors get 128 samples each, then share 2N more where they "
+                  "reduce the estimate's variance most, the observer's shadows as control | full: N samples and "
+                  "its own shadows per ancestor");
   sub->add_option("--photons", o->photons, "light paths per pass (default 20000)");
   sub->add_option("--iterations", o->iterations, "progressive passes (default 1), alpha = 2/3");
   sub->add_option("--seed", o->seed, "seed (default 0)");
