@@ -9,6 +9,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <numeric>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -152,13 +153,21 @@ void bench_closed_form() {
   KernelBox k;
   k.h = {1, 1, 1};
   double sum = 0;
+  // rounds of 200000 triangles: the fastest round and the median (a shared machine's other work
+  // slows some rounds; the fastest is the code's own speed)
+  const int reps = 9;
+  std::vector<double> rounds;
+  for (int r = 0; r < reps; ++r) {
+    const auto t0 = Clock::now();
+    sum += closed_form_full(tris, k, {0, 0, 0}).full;
+    rounds.push_back(since(t0));
+  }
+  const double t = std::accumulate(rounds.begin(), rounds.end(), 0.0);
+  std::sort(rounds.begin(), rounds.end());
+  std::printf("[3] closed-form: %.3g million triangle integrals per second on one core (fastest of %d rounds; median "
+              "%.3g; clipping included; %zu triangles per round, checksum %.6g)\n",
+              tris.size() / rounds.front() * 1e-6, reps, tris.size() / rounds[reps / 2] * 1e-6, tris.size(), sum);
   auto t0 = Clock::now();
-  const int reps = 5;
-  for (int r = 0; r < reps; ++r) sum += closed_form_full(tris, k, {0, 0, 0}).full;
-  const double t = since(t0);
-  std::printf("[3] closed-form: %.3g million triangle integrals per second on one core (clipping included; %zu triangles "
-              "x %d, checksum %.6g)\n",
-              reps * tris.size() / t * 1e-6, tris.size(), reps, sum);
   // the double-double fallback: the triangles whose fast-path bound proves nothing, timed alone
   std::vector<Triangle> dd;
   std::size_t empty = 0;
