@@ -34,16 +34,6 @@ std::vector<ClippedPiece> box_pieces(const FastScene& s, const KernelBox& k, con
 
 namespace {
 
-// Bounding-box rejection with the margin of the reference's (closed_form.cpp's outside_box).
-bool outside_box(const Triangle& t, const KernelBox& k, const Vec3& x) {
-  for (int m = 0; m < 3; ++m) {
-    const double mn = std::min({t[0][m], t[1][m], t[2][m]}) - x[m], mx = std::max({t[0][m], t[1][m], t[2][m]}) - x[m];
-    const double slack = 0x1p-40 * (std::fabs(x[m]) + std::fabs(mn) + std::fabs(mx));
-    if (mn > k.h[m] + slack || mx < -k.h[m] - slack) return true;
-  }
-  return false;
-}
-
 // A convex ring of at most 3 + 6 vertices (a triangle clipped by six planes).
 struct Ring {
   std::array<Vec3, 12> p;

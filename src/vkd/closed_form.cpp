@@ -9,10 +9,6 @@
 
 namespace vkd {
 
-namespace {
-
-/// Rejection by bounding box; conservative: rounding of the differences is far below the margin
-/// kept (a relative 2^-40).
 bool outside_box(const Triangle& t, const KernelBox& k, const Vec3& x) {
   for (int m = 0; m < 3; ++m) {
     const double mn = std::min({t[0][m], t[1][m], t[2][m]}) - x[m], mx = std::max({t[0][m], t[1][m], t[2][m]}) - x[m];
@@ -21,6 +17,8 @@ bool outside_box(const Triangle& t, const KernelBox& k, const Vec3& x) {
   }
   return false;
 }
+
+namespace {
 
 /// One triangle clipped to the box in double-double (the compensated path): its frame and ring,
 /// and its ring integrals (the kernel only when `integrate`). False when degenerate or empty.

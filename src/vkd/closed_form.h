@@ -26,6 +26,10 @@ struct ClippedPiece {
   double area = 0;                ///< its area (scene units squared)
 };
 
+/// Rejection by bounding box: true when triangle t's bounding box misses B(x) (half-widths k.h)
+/// by more than a relative 2^-40 (conservative: rounding of the differences is far below it).
+bool outside_box(const Triangle& t, const KernelBox& k, const Vec3& x);
+
 /// Clips every scene triangle to B(x) (Sutherland-Hodgman in the triangle's plane frame, in
 /// double-double arithmetic (double_double.h) on the exact local coordinates p - x) and integrates K over each piece in closed form. Triangles outside the
 /// box, degenerate ones and pieces of zero area are left out. Pieces come in scene order.
