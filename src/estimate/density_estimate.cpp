@@ -108,7 +108,7 @@ PointEstimate DensityEstimator::estimate(const Vec3& x, std::size_t tri, const s
   }
   // Visibility, only where a stage needs it.
   std::vector<Vec3> ancestors;
-  std::vector<double> weights;  // per ancestor: its photons' K P (what its factor divides)
+  std::vector<mpq_class> S_anc;  // per ancestor: its photons' K P (what its factor divides)
   std::map<Vec3, std::size_t> ancestor_index;
   for (auto& u : used) {
     const Photon& p = map_.photons()[u.i];
@@ -120,12 +120,14 @@ PointEstimate DensityEstimator::estimate(const Vec3& x, std::size_t tri, const s
         if (!ancestor_index.count(p.ancestor)) {
           ancestor_index[p.ancestor] = ancestors.size();
           ancestors.push_back(p.ancestor);
-          weights.push_back(0.0);
+          S_anc.push_back(0);
         }
-        weights[ancestor_index[p.ancestor]] += u.w.get_d();
+        S_anc[ancestor_index[p.ancestor]] += u.w;
       }
     }
   }
+  std::vector<double> weights;
+  for (const auto& w : S_anc) weights.push_back(w.get_d());
   Factors f = norm_.factors(k_, x, pe.triangle, y_, need_observer_factor,
                             need_ancestor_factors ? ancestors : std::vector<Vec3>{}, weights);
   pe.F_t = f.tangent;
@@ -161,16 +163,11 @@ PointEstimate DensityEstimator::estimate(const Vec3& x, std::size_t tri, const s
         divide(sum_of([](const Used& u) { return u.vo && u.va; }, n), f.observer, f.observer_stderr, st);
         break;
       case Stage::VONOVANA: {
-        std::vector<mpq_class> S(ancestors.size(), 0);
-        for (const auto& u : used)
-          if (u.vo && u.va) {
-            S[ancestor_index.at(map_.photons()[u.i].ancestor)] += u.w;
-            ++n;
-          }
+        for (const auto& u : used) n += u.vo && u.va;
         double var = 0;
         for (std::size_t j = 0; j < ancestors.size(); ++j) {
           if (!(f.ancestors[j] > 0)) continue;
-          double Sj = S[j].get_d();
+          const double Sj = weights[j];
           st.E += Sj / f.ancestors[j];
           double se = std::fabs(Sj) * f.ancestors_stderr[j] / (f.ancestors[j] * f.ancestors[j]);
           var += se * se;

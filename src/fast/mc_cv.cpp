@@ -21,16 +21,17 @@
 // smaller than its box's keeps its relative accuracy). Without an observer nothing is sampled;
 // `full` is closed form; areas the same with K = 1.
 //
-// With per-ancestor sample counts (EstimatorSettings::ancestor_samples: a render's VONOVANA, one
-// ancestor per photon) the ancestors cast no shadows into the overlay ("lite"): Vis_j is the
-// observer's guess (a_j taken to see all that y sees), and ancestor j's residual is sampled on
-// what y is taken to see (its visible fragments, unshadowed and whole pieces: K (V_y V_aj - E_j))
-// with n_j points, the first n_j / R of each of R replicates of a rotated Halton sequence (whose
-// prefixes are well spread), plus the hidden fragments' part from the observer's samples (rays
-// to a_j only where y sees). The two sample sets are independent: their variances add. Unbiased;
-// with few samples and rare occlusion the replicates' spread can miss it (a zero or small
+// With ancestor weights (EstimatorSettings::ancestor_weights: a render's VONOVANA, one ancestor
+// per photon) the ancestors cast no shadows into the overlay ("lite"): Vis_j is the observer's
+// guess (a_j taken to see all that y sees), and ancestor j's residual is sampled on what y is
+// taken to see (its visible fragments, unshadowed and whole pieces: K (V_y V_aj - E_j)) with n_j
+// points, the first n_j / R of each of R replicates of a rotated Halton sequence (whose prefixes
+// are well spread): a pilot, then a budget shared by Neyman allocation (below), plus the hidden
+// fragments' part from the observer's samples (rays to a_j only where y sees). The two sample
+// sets are independent: their variances add. Unbiased up to the allocation's dependence on the
+// pilot; with few samples and rare occlusion the replicates' spread can miss it (a zero or small
 // stderr where the residual is a rare event: tests/fast/estimator_test.cpp checks the error bars
-// at 256 samples and the mean alone at 32).
+// at 256 samples without a budget, the mean alone with a pilot of 32 and a budget).
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -98,18 +99,12 @@ struct Regions {
 };
 
 // The factors' columns (1: observer, 1 + j: view j, ancestor j - 1) against the pieces: E_f (the
-// integrand's edge-on test, on the scene coordinates) and which fragments are hidden for f.
+// integrand's edge-on flags) and which fragments are hidden for f.
 class Factors {
  public:
-  Factors(const FastScene& s, const std::vector<ClippedPiece>& pieces, const std::vector<Vec3>& views)
-      : nv_(views.size()), edge_on_(pieces.size() * views.size(), 0) {
-    for (std::size_t i = 0; i < pieces.size(); ++i) {
-      const Triangle& T = s.triangles[pieces[i].triangle];
-      for (std::size_t v = 0; v < nv_; ++v) edge_on_[i * nv_ + v] = dot(cross(T[1] - T[0], T[2] - T[0]), views[v] - T[0]) == 0;
-    }
-  }
+  explicit Factors(const VisibilityIntegrand& f) : f_(f) {}
   bool E(std::size_t piece, std::size_t col) const {
-    return !edge_on_[piece * nv_] && (col == 1 || !edge_on_[piece * nv_ + col - 1]);
+    return !f_.edge_on(piece, 0) && (col == 1 || !f_.edge_on(piece, col - 1));
   }
   bool hidden(const Region& r, std::size_t col) const {
     if (!r.fragment || !E(r.piece, col)) return false;
@@ -118,8 +113,7 @@ class Factors {
   }
 
  private:
-  std::size_t nv_;
-  std::vector<unsigned char> edge_on_;
+  const VisibilityIntegrand& f_;
 };
 
 // The closed forms Vis_f (`known`, with its area) and the regions sampled for the residual: the
@@ -164,10 +158,12 @@ Plan make_plan(const std::vector<ClippedPiece>& pieces, const std::vector<PieceS
         }
         plan.known[col] += pv.factor, plan.known_area[col] += pv.area;
       }
+      const bool seen = lite && F.E(i, 1) && !F.hidden(r, 1);
+      if (!seen && !any_hidden) continue;  // seen by every factor, and not sampled for the lite ones
       std::vector<Vec3> ring3;
       for (const auto& p : fr.ring) ring3.push_back(P.frame.lift(p));
-      if (lite && F.E(i, 1) && !F.hidden(r, 1)) plan.seen.add(r, ring3);
-      if (any_hidden) plan.sampled.add(std::move(r), std::move(ring3));  // else seen by every factor: not sampled
+      if (seen) plan.seen.add(r, ring3);
+      if (any_hidden) plan.sampled.add(std::move(r), std::move(ring3));
     }
   }
   return plan;
@@ -223,7 +219,7 @@ class McCv : public Estimator {
       views.push_back(*y);
       views.insert(views.end(), ancestors.begin(), ancestors.end());
     }
-    const Factors F(s, pieces, views);
+    const Factors F(f);
     // With ancestor weights the overlay holds the observer's shadows only, and every ancestor is
     // `lite`: sampled on what y sees, with its own count (below).
     const bool lite = M > 2 && !set.ancestor_weights.empty();

@@ -22,13 +22,15 @@ inline double radical_inverse2(std::uint32_t i) {
   return double(i) * 0x1.0p-32;
 }
 
+/// v modulo 1 (a Cranley-Patterson rotation's wrap).
+inline double frac01(double v) { return v - std::floor(v); }
+
 /// Point i (0 <= i < n) of replicate r of the rotated n-point Hammersley set of query q: the
 /// rotation of replicate r is (uniform01(seed, q, 2, r), uniform01(seed, q, 3, r)).
 inline void rotated_hammersley(std::size_t n, std::size_t r, std::size_t i, std::uint64_t seed, std::uint64_t q,
                                double& u1, double& u2) {
-  auto frac = [](double v) { return v - std::floor(v); };
-  u1 = frac(double(i) / double(n) + uniform01(seed, q, 2, r));
-  u2 = frac(radical_inverse2(std::uint32_t(i)) + uniform01(seed, q, 3, r));
+  u1 = frac01(double(i) / double(n) + uniform01(seed, q, 2, r));
+  u2 = frac01(radical_inverse2(std::uint32_t(i)) + uniform01(seed, q, 3, r));
 }
 
 /// The radical inverse of i in base 3, in [0, 1).
@@ -44,9 +46,8 @@ inline double radical_inverse3(std::uint64_t i) {
 /// uniform: any subset is unbiased).
 inline void rotated_halton(std::size_t r, std::size_t i, std::uint64_t seed, std::uint64_t q, std::uint64_t stream,
                            double& u1, double& u2) {
-  auto frac = [](double v) { return v - std::floor(v); };
-  u1 = frac(radical_inverse2(std::uint32_t(i)) + uniform01(seed, q, stream, r));
-  u2 = frac(radical_inverse3(i) + uniform01(seed, q, stream + 1, r));
+  u1 = frac01(radical_inverse2(std::uint32_t(i)) + uniform01(seed, q, stream, r));
+  u2 = frac01(radical_inverse3(i) + uniform01(seed, q, stream + 1, r));
 }
 
 }  // namespace vkd::fast

@@ -31,6 +31,9 @@ class VisibilityIntegrand {
   /// Closed-form sum of the factors of the pieces not seen edge-on for factor f (the control
   /// variate of mc-cv: the factor as if nothing occluded).
   double unoccluded(std::size_t f) const { return unoccluded_[f]; }
+  /// Whether piece `piece` is seen edge-on from view v (0: y, 1 + j: a_j): v lies in the plane of
+  /// its scene triangle, the test that zeroes E_f in eval().
+  bool edge_on(std::size_t piece, std::size_t v) const { return edge_on_[piece * views_.size() + v] != 0; }
 
  private:
   const EmbreeScene& rays_;
