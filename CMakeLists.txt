@@ -75,7 +75,7 @@ target_compile_definitions(vkd_reference PRIVATE CGAL_USE_GMPXX=1)
 # --- fast estimators: Embree (src/fast/embree_scene.cpp only), no CGAL ------------------------
 vkd_library(src/fast SOURCES
   embree_scene.cpp surface_sampler.cpp visibility_integrand.cpp sample_table.cpp estimator.cpp mc.cpp
-  mc_stratified.cpp mc_cv.cpp shadow_regions.cpp estimate_json.cpp float_split.cpp
+  mc_stratified.cpp mc_cv.cpp shadow_regions.cpp triangle_bvh.cpp estimate_json.cpp float_split.cpp
   PUBLIC vkd_core TBB::tbb PRIVATE embree)
 
 # --- density estimation: exact visibility; factors exact or Monte Carlo (a Normalizer) -------
@@ -141,6 +141,8 @@ add_executable(vkd_tests
   tests/src/io/vtk_domains_test.cpp
   tests/fast/estimator_test.cpp
   tests/fast/shadow_regions_test.cpp
+  tests/fast/float_split_test.cpp
+  tests/fast/triangle_bvh_test.cpp
   tests/check/result_check_test.cpp
   tests/render/photon_tracer_test.cpp
   tests/render/render_case_test.cpp

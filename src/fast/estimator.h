@@ -54,9 +54,13 @@ struct QueryEstimate {
 };
 
 /// The scene a run works on: its triangles and their Embree BVH (built once).
+class TriangleBvh;
 struct FastScene {
   const std::vector<Triangle>& triangles;
   const EmbreeScene& rays;
+  /// A double-precision BVH for polytope queries (float-split's shadow volumes); float-split
+  /// builds its own when it is not given (the sampling estimators never use it).
+  const TriangleBvh* bvh = nullptr;
 };
 
 /// The scene's triangles clipped to B(x) (closed form per piece), candidates from the BVH.

@@ -1,26 +1,36 @@
 #include "fast/float_split.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
 
-#include "vkd/piece_finish.h"
+#include "fast/shadow_regions.h"
+#include "fast/triangle_bvh.h"
 #include "vkd/split_visibility.h"
 
 namespace vkd::fast {
 
 namespace {
 
-// F and area of a domain: (27/64) kernel |N|/|N_k| and area |N|/|N_k| per receiver.
-// \warning one square root per receiver (the area element).
-void values(const SplitDomain<double>& d, double& F, double& A, bool& negative) {
-  F = A = 0;
-  for (const auto& t : d.terms) {
-    const PieceValues<double> v = finish_piece(t.integral, area_element(t.frame));
-    const double f = v.factor, a = v.area;
-    if (f < 0 || a < 0) negative = true;
-    F += f;
-    A += a;
-  }
+bool plane_contains(const Triangle& T, const Vec3& v) { return dot(cross(T[1] - T[0], T[2] - T[0]), v - T[0]) == 0; }
+
+// The failure checks of a finished estimate.
+void check(const QueryEstimate& e, std::vector<std::string>& failures) {
+  auto bad = [](double v) { return !std::isfinite(v); };
+  bool nan = bad(e.full.value) || (e.observer && bad(e.observer->value));
+  bool neg = e.full.value < 0 || (e.observer && e.observer->value < 0);
+  for (const auto& a : e.ancestors) nan = nan || bad(a.value), neg = neg || a.value < 0;
+  if (nan) failures.push_back("nan");
+  if (neg) failures.push_back("negative");
+  if (e.observer && e.observer->value > e.full.value) failures.push_back("observer > full");
+  for (const auto& a : e.ancestors)
+    if (e.observer && a.value > e.observer->value) {
+      failures.push_back("ancestor > observer");
+      break;
+    }
 }
 
 }  // namespace
@@ -30,37 +40,62 @@ FloatSplitEstimate float_split(const FastScene& s, const KernelBox& k, const Vec
   const auto t0 = std::chrono::steady_clock::now();
   FloatSplitEstimate out;
   QueryEstimate& e = out.estimate;
-  SplitVisibility<double> split(s.triangles, [&](const Vec3& lo, const Vec3& hi) { return s.rays.triangles_near_box(lo, hi); });
   try {
-    SplitResult<double> r = split.query(k, x, y, ancestors);
-    bool neg = false;
-    values(r.full, e.full.value, e.area_full, neg);
-    for (const auto& p : r.full.pieces) out.pieces += p.size();
-    out.full_pieces = r.full.terms.size();
-    if (r.observer) {
-      double F, A;
-      values(*r.observer, F, A, neg);
-      e.observer = Value{F, 0};
-      e.area_observer = A;
-      for (const auto& p : r.observer->pieces) out.pieces += p.size();
-      for (const auto& d : r.ancestors) {
-        values(d, F, A, neg);
-        e.ancestors.push_back({F, 0});
-        e.area_ancestors.push_back(A);
-        for (const auto& p : d.pieces) out.pieces += p.size();
+    const std::vector<ClippedPiece> pieces = box_pieces(s, k, x, true);
+    out.full_pieces = pieces.size();
+    for (const auto& p : pieces) e.full.value += p.factor, e.area_full += p.area;
+    if (y) {
+      std::unique_ptr<TriangleBvh> own;
+      if (!s.bvh) own = std::make_unique<TriangleBvh>(s.triangles);
+      ShadowOptions opt;
+      opt.bvh = s.bvh ? s.bvh : own.get();
+      opt.max_per_piece = std::numeric_limits<std::size_t>::max();
+      opt.coplanar_tol = 1e-12;
+      opt.degenerate_unshadowed = true;
+      std::vector<Vec3> views{*y};
+      views.insert(views.end(), ancestors.begin(), ancestors.end());
+      const std::size_t nv = views.size();
+      const std::vector<PieceShadows> shadows = piece_shadows(s, pieces, k, x, views, opt);
+      // Column 0: the observer (view 0); column j: ancestor j (views 0 and j).
+      std::vector<double> F(nv, 0.0), A(nv, 0.0);
+      std::vector<ShadowFragment> frags;
+      std::vector<char> sees(nv);
+      for (std::size_t i = 0; i < pieces.size(); ++i) {
+        const ClippedPiece& P = pieces[i];
+        const Triangle& T = s.triangles[P.triangle];
+        if (plane_contains(T, views[0])) continue;  // seen edge-on by the observer: in no domain
+        for (std::size_t w = 0; w < nv; ++w) sees[w] = w == 0 || !plane_contains(T, views[w]);
+        const PieceShadows& sh = shadows[i];
+        if (sh.whole) out.failures.push_back("apex: a shadow cast from the viewpoint's level on piece " + std::to_string(i));
+        if (sh.whole || sh.rings.empty()) {
+          for (std::size_t w = 0; w < nv; ++w)
+            if (sees[w]) F[w] += P.factor, A[w] += P.area;
+          ++out.pieces;
+          continue;
+        }
+        const std::size_t none = std::numeric_limits<std::size_t>::max();
+        if (!shadow_overlay(P, sh, frags, none, none, true)) throw std::logic_error("shadow_overlay refused with no budget");
+        const double piece_area2 = ring_area2(P.ring);
+        for (const ShadowFragment& f : frags) {
+          const bool y_hidden = std::binary_search(f.views.begin(), f.views.end(), 0u);
+          // A sliver (below 1e-13 of the piece's area) is a gap of rounding width between
+          // adjacent shadows, not a visible part: taken as hidden.
+          if (y_hidden || ring_area2(f.ring) < 1e-13 * piece_area2) continue;
+          const PieceValues<double> v = fragment_closed_form(P, f.ring, k);
+          ++out.pieces;
+          for (std::size_t w = 0; w < nv; ++w)
+            if (sees[w] && !std::binary_search(f.views.begin(), f.views.end(), std::uint32_t(w)))
+              F[w] += v.factor, A[w] += v.area;
+        }
+      }
+      e.observer = Value{F[0], 0};
+      e.area_observer = A[0];
+      for (std::size_t j = 1; j < nv; ++j) {
+        e.ancestors.push_back({F[j], 0});
+        e.area_ancestors.push_back(A[j]);
       }
     }
-    if (neg) out.failures.push_back("negative");
-    auto bad = [](double v) { return !std::isfinite(v); };
-    bool nan = bad(e.full.value) || (e.observer && bad(e.observer->value));
-    for (const auto& a : e.ancestors) nan = nan || bad(a.value);
-    if (nan) out.failures.push_back("nan");
-    if (e.observer && e.observer->value > e.full.value) out.failures.push_back("observer > full");
-    for (const auto& a : e.ancestors)
-      if (e.observer && a.value > e.observer->value) {
-        out.failures.push_back("ancestor > observer");
-        break;
-      }
+    check(e, out.failures);
   } catch (const std::exception& ex) {
     out.failures.push_back(std::string("exception: ") + ex.what());
     e.full.value = NAN;

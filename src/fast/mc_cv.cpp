@@ -51,33 +51,6 @@ namespace vkd::fast {
 
 namespace {
 
-// The closed form (factor, area) of a convex fragment of piece P (its frame's projection
-// coordinates): the fast closed form (closed_form_fast.h, proved to 2^-44 relative, also near the
-// box's faces where K is tiny) on each fan triangle, lifted to local coordinates (x = 0 then);
-// the plain double ring integral where that does not answer.
-PieceValues<double> fragment_closed_form(const ClippedPiece& P, const std::vector<Pt2<double>>& ring, const KernelBox& k) {
-  PieceValues<double> out{0, 0};
-  const Vec3 origin{0, 0, 0}, a = P.frame.lift(ring[0]);
-  for (std::size_t e = 1; e + 1 < ring.size(); ++e) {
-    const Triangle t{a, P.frame.lift(ring[e]), P.frame.lift(ring[e + 1])};
-    double f = 0, ar = 0;
-    const FastPiece r = fast_closed_form_piece(t, k, origin, f, ar);
-    if (r == FastPiece::Undecided) {
-      RingIntegral<double> ri;
-      auto to_u = [&](const Pt2<double>& p) {
-        const auto L = P.frame.lift(p);
-        return std::array<double, 3>{L[0] / k.h[0], L[1] / k.h[1], L[2] / k.h[2]};
-      };
-      add_ring(ri, {ring[0], ring[e], ring[e + 1]}, ring[0], to_u);
-      const PieceValues<double> v = finish_piece(ri, area_element(P.frame));
-      f = v.factor, ar = v.area;
-    }
-    out.factor += f;
-    out.area += ar;
-  }
-  return out;
-}
-
 // A sampled region: a fragment of a piece (hidden for the factors its views meet) or a whole piece.
 struct Region {
   std::size_t piece = 0;

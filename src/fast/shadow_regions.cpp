@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fast/triangle_bvh.h"
+#include "vkd/closed_form_fast.h"
+#include "vkd/piece_finish.h"
 #include "vkd/split_visibility.h"
 
 namespace vkd::fast {
@@ -37,6 +40,7 @@ struct Pyramid {
   Vec3 n{0, 0, 0}, p0{0, 0, 0}, v{0, 0, 0}, lo{0, 0, 0}, hi{0, 0, 0};
   double dv = 0;
   std::vector<Vec3> side;
+  double coplanar_tol = 0;  // ShadowOptions::coplanar_tol
 };
 
 // R's plane normal N (any length) and v in local coordinates; false when v lies on R's plane.
@@ -75,6 +79,12 @@ Shadow shadow_of(const Triangle& T, const Pyramid& P, std::vector<Vec3>& poly, s
   double dmax = -HUGE_VAL;
   for (const auto& q : T) dmax = std::max(dmax, dot(P.n, q - P.p0));
   if (!(dmax > 0)) return Shadow::None;  // on or behind the receiver's plane
+  if (P.coplanar_tol > 0) {  // in the receiver's plane within rounding: coplanar, never blocks
+    bool on = true;
+    for (const auto& q : T)
+      on = on && std::fabs(dot(P.n, q - P.p0)) <= P.coplanar_tol * (std::sqrt(dot(q, q)) + std::sqrt(dot(P.p0, P.p0)));
+    if (on) return Shadow::None;
+  }
   for (const auto& m : P.side) {
     bool out = true;
     for (const auto& q : T) out = out && dot(m, q - P.v) < 0;
@@ -97,48 +107,71 @@ Shadow shadow_of(const Triangle& T, const Pyramid& P, std::vector<Vec3>& poly, s
 
 }  // namespace
 
-std::vector<PieceShadows> piece_shadows(const FastScene& s, const std::vector<ClippedPiece>& pieces, const KernelBox& k,
-                                        const Vec3& x, const std::vector<Vec3>& views, std::size_t budget,
-                                        std::size_t max_pairs, std::size_t max_per_piece) {
-  const std::size_t np = pieces.size();
-  std::vector<PieceShadows> per(np);
+namespace {
+
+// The shadows of the candidates `cand` (scene indices) cast from view w on every piece, into `per`.
+// `limit`: more candidates than that make every piece not seen edge-on whole (mc-cv's budget).
+void cast_on_pieces(const FastScene& s, const std::vector<ClippedPiece>& pieces, const Vec3& x,
+                    const std::vector<Vec3>& views, std::size_t w, const std::vector<std::size_t>& cand,
+                    std::size_t limit, const ShadowOptions& opt, std::vector<PieceShadows>& per) {
+  const Vec3& view = views[w];
+  const Vec3 v = view - x;
+  std::vector<Triangle> local;
+  if (cand.size() <= limit)
+    for (std::size_t t : cand) {
+      const Triangle& T = s.triangles[t];
+      local.push_back({T[0] - x, T[1] - x, T[2] - x});
+    }
   std::vector<Vec3> poly, tmp;
   Pyramid P;
+  P.coplanar_tol = opt.coplanar_tol;
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    if (per[i].whole) continue;
+    const Triangle& RT = s.triangles[pieces[i].triangle];
+    const Vec3 N = cross(RT[1] - RT[0], RT[2] - RT[0]);
+    // Seen edge-on (the integrand's test, on the scene coordinates): nothing visible from v,
+    // nor, for an ancestor, from the observer.
+    if (dot(N, views[0] - RT[0]) == 0 || dot(N, view - RT[0]) == 0 || !make_pyramid(pieces[i], N, v, P)) continue;
+    if (opt.degenerate_unshadowed && P.side.size() < 3) continue;
+    if (cand.size() > limit) {
+      per[i].whole = true;
+      continue;
+    }
+    for (std::size_t c = 0; c < cand.size() && !per[i].whole; ++c) {
+      if (cand[c] == pieces[i].triangle) continue;
+      const Shadow sh = shadow_of(local[c], P, poly, tmp);
+      if (sh == Shadow::Whole || (sh == Shadow::Polygon && per[i].rings.size() >= opt.max_per_piece)) {
+        per[i].whole = true;
+      } else if (sh == Shadow::Polygon) {
+        per[i].rings.push_back(poly);
+        per[i].view.push_back(std::uint32_t(w));
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<PieceShadows> piece_shadows(const FastScene& s, const std::vector<ClippedPiece>& pieces, const KernelBox& k,
+                                        const Vec3& x, const std::vector<Vec3>& views, const ShadowOptions& opt) {
+  const std::size_t np = pieces.size();
+  std::vector<PieceShadows> per(np);
   for (std::size_t w = 0; w < views.size(); ++w) {
     const Vec3& view = views[w];
     Vec3 lo = x - k.h, hi = x + k.h;
-    for (int m = 0; m < 3; ++m) lo[m] = std::min(lo[m], view[m]), hi[m] = std::max(hi[m], view[m]);
-    const std::size_t limit = std::min(budget, max_pairs / std::max<std::size_t>(1, np));
-    const std::vector<std::size_t> cand = s.rays.box_candidates(lo, hi, limit);
-    const Vec3 v = view - x;
-    std::vector<Triangle> local;
-    if (cand.size() <= limit)
-      for (std::size_t t : cand) {
-        const Triangle& T = s.triangles[t];
-        local.push_back({T[0] - x, T[1] - x, T[2] - x});
-      }
-    for (std::size_t i = 0; i < np; ++i) {
-      if (per[i].whole) continue;
-      const Triangle& RT = s.triangles[pieces[i].triangle];
-      const Vec3 N = cross(RT[1] - RT[0], RT[2] - RT[0]);
-      // Seen edge-on (the integrand's test, on the scene coordinates): nothing visible from v,
-      // nor, for an ancestor, from the observer.
-      if (dot(N, views[0] - RT[0]) == 0 || dot(N, view - RT[0]) == 0 || !make_pyramid(pieces[i], N, v, P)) continue;
-      if (cand.size() > limit) {
-        per[i].whole = true;
-        continue;
-      }
-      for (std::size_t c = 0; c < cand.size() && !per[i].whole; ++c) {
-        if (cand[c] == pieces[i].triangle) continue;
-        const Shadow sh = shadow_of(local[c], P, poly, tmp);
-        if (sh == Shadow::Whole || (sh == Shadow::Polygon && per[i].rings.size() >= max_per_piece)) {
-          per[i].whole = true;
-        } else if (sh == Shadow::Polygon) {
-          per[i].rings.push_back(poly);
-          per[i].view.push_back(std::uint32_t(w));
-        }
-      }
+    std::vector<std::size_t> cand;
+    std::size_t limit = 0;
+    if (opt.bvh) {  // the view's shadow volume conv(v, B(x)), no budget
+      const std::vector<HalfSpace> hull = view_hull(view, lo, hi);
+      for (int m = 0; m < 3; ++m) lo[m] = std::min(lo[m], view[m]), hi[m] = std::max(hi[m], view[m]);
+      cand = opt.bvh->in_polytope(hull, lo, hi);
+      limit = cand.size();
+    } else {
+      for (int m = 0; m < 3; ++m) lo[m] = std::min(lo[m], view[m]), hi[m] = std::max(hi[m], view[m]);
+      limit = std::min(opt.budget, opt.max_pairs / std::max<std::size_t>(1, np));
+      cand = s.rays.box_candidates(lo, hi, limit);
     }
+    cast_on_pieces(s, pieces, x, views, w, cand, limit, opt, per);
   }
   for (auto& p : per)
     if (p.whole) p.rings.clear(), p.view.clear();
@@ -161,11 +194,10 @@ bool apart(const Box2& a, const Box2& b) {
 }  // namespace
 
 bool shadow_overlay(const ClippedPiece& piece, const PieceShadows& sh, std::vector<ShadowFragment>& out,
-                    std::size_t budget, std::size_t max_splits) {
+                    std::size_t budget, std::size_t max_splits, bool stop_at_view0) {
   std::size_t splits = 0;
   out.assign(1, ShadowFragment{piece.ring, {}});
-  std::vector<Box2> box{bounds(piece.ring)}, next_box;
-  std::vector<ShadowFragment> next;
+  std::vector<Box2> box{bounds(piece.ring)};
   std::vector<std::vector<Pt2<double>>> outside;
   for (std::size_t r = 0; r < sh.rings.size(); ++r) {
     std::vector<Pt2<double>> S;
@@ -179,36 +211,53 @@ bool shadow_overlay(const ClippedPiece& piece, const PieceShadows& sh, std::vect
     const Box2 bs = bounds(S);
     const std::uint32_t w = sh.view[r];
     // Each fragment that S overlaps (and that does not have w yet) is split along S's edges: its
-    // part inside S gains the view w, its parts outside keep their label.
-    next.clear();
-    next_box.clear();
-    for (std::size_t i = 0; i < out.size(); ++i) {
-      ShadowFragment& F = out[i];
-      std::vector<Pt2<double>> inside;
-      if (!apart(box[i], bs) && !std::binary_search(F.views.begin(), F.views.end(), w)) {
-        if (++splits > max_splits) return false;
-        outside.clear();
-        inside = split_convex(F.ring, S, outside);
-      }
-      if (inside.size() < 3 || !(ring_area2(inside) > 0)) {
-        next.push_back(std::move(F));
-        next_box.push_back(box[i]);
+    // part inside S gains the view w in place, its parts outside keep its label and go to the end
+    // (S misses them). With stop_at_view0, a fragment hidden from view 0 is not split further.
+    const std::size_t n0 = out.size();
+    for (std::size_t i = 0; i < n0; ++i) {
+      const std::vector<std::uint32_t>& fv = out[i].views;
+      if (apart(box[i], bs) || (stop_at_view0 && !fv.empty() && fv[0] == 0) ||
+          std::binary_search(fv.begin(), fv.end(), w))
         continue;
-      }
+      if (++splits > max_splits) return false;
+      outside.clear();
+      std::vector<Pt2<double>> inside = split_convex(out[i].ring, S, outside);
+      if (inside.size() < 3 || !(ring_area2(inside) > 0)) continue;
+      if (out.size() + outside.size() > budget) return false;
+      std::vector<std::uint32_t> v = out[i].views;
       for (auto& o : outside) {
-        next_box.push_back(bounds(o));
-        next.push_back({std::move(o), F.views});
+        box.push_back(bounds(o));
+        out.push_back({std::move(o), v});
       }
-      std::vector<std::uint32_t> v = F.views;
       v.insert(std::upper_bound(v.begin(), v.end(), w), w);
-      next_box.push_back(bounds(inside));
-      next.push_back({std::move(inside), std::move(v)});
-      if (next.size() + (out.size() - i - 1) > budget) return false;
+      box[i] = bounds(inside);
+      out[i] = {std::move(inside), std::move(v)};
     }
-    out.swap(next);
-    box.swap(next_box);
   }
   return true;
+}
+
+PieceValues<double> fragment_closed_form(const ClippedPiece& P, const std::vector<Pt2<double>>& ring, const KernelBox& k) {
+  PieceValues<double> out{0, 0};
+  const Vec3 origin{0, 0, 0}, a = P.frame.lift(ring[0]);
+  for (std::size_t e = 1; e + 1 < ring.size(); ++e) {
+    const Triangle t{a, P.frame.lift(ring[e]), P.frame.lift(ring[e + 1])};
+    double f = 0, ar = 0;
+    const FastPiece r = fast_closed_form_piece(t, k, origin, f, ar);
+    if (r == FastPiece::Undecided) {
+      RingIntegral<double> ri;
+      auto to_u = [&](const Pt2<double>& p) {
+        const auto L = P.frame.lift(p);
+        return std::array<double, 3>{L[0] / k.h[0], L[1] / k.h[1], L[2] / k.h[2]};
+      };
+      add_ring(ri, {ring[0], ring[e], ring[e + 1]}, ring[0], to_u);
+      const PieceValues<double> v = finish_piece(ri, area_element(P.frame));
+      f = v.factor, ar = v.area;
+    }
+    out.factor += f;
+    out.area += ar;
+  }
+  return out;
 }
 
 }  // namespace vkd::fast

@@ -9,6 +9,7 @@
 
 #include "fast/estimator.h"
 #include "fast/float_split.h"
+#include "fast/triangle_bvh.h"
 #include "vkd/case.h"
 #include "vkd/exact_domains.h"
 #include "vkd/format.h"
@@ -92,7 +93,8 @@ Report build_report(const std::vector<std::string>& case_paths, const ReportSett
   for (const Case& c : cases) {
     ExactReference ref(c.scene);
     fast::EmbreeScene rays(c.scene.triangles);
-    const fast::FastScene fs{c.scene.triangles, rays};
+    const fast::TriangleBvh bvh(c.scene.triangles);  // float-split's shadow volumes
+    const fast::FastScene fs{c.scene.triangles, rays, &bvh};
     double exact_time = 0;
     for (std::size_t qi = 0; qi < c.queries.size(); ++qi) {
       const Query& q = c.queries[qi];

@@ -11,6 +11,7 @@
 #include "fast/embree_scene.h"
 #include "fast/estimator.h"
 #include "fast/float_split.h"
+#include "fast/triangle_bvh.h"
 #include "vkd/closed_form.h"
 #include "vkd/exact_domains.h"
 #include "vkd/format.h"
@@ -22,6 +23,10 @@ namespace {
 struct RaysState : MethodState {
   explicit RaysState(const Case& c) : rays(c.scene.triangles) {}
   fast::EmbreeScene rays;
+};
+struct SplitState : RaysState {  // float-split: the rays and the BVH of its shadow volumes
+  explicit SplitState(const Case& c) : RaysState(c), bvh(c.scene.triangles) {}
+  fast::TriangleBvh bvh;
 };
 
 MethodFactors from_estimate(const fast::QueryEstimate& e) {
@@ -98,9 +103,10 @@ std::vector<StabilityMethod> stability_methods() {
                  return m;
                }});
   // --- further deterministic methods: one entry each ------------------------------------------
-  StabilityMethod fs{factor_method_name(FactorMethod::FloatSplit), false, [](const Case& c) { return std::make_unique<RaysState>(c); }, {}};
+  StabilityMethod fs{factor_method_name(FactorMethod::FloatSplit), false, [](const Case& c) { return std::make_unique<SplitState>(c); }, {}};
   fs.run = [](const Case& c, MethodState* st, std::size_t qi, const StabilitySettings&) {
-    const fast::FastScene f{c.scene.triangles, static_cast<RaysState*>(st)->rays};
+    const SplitState& ss = *static_cast<SplitState*>(st);
+    const fast::FastScene f{c.scene.triangles, ss.rays, &ss.bvh};
     const Query& q = c.queries[qi];
     fast::FloatSplitEstimate r = fast::float_split(f, c.kernel, q.x, c.observer, q.ancestors);
     for (const auto& msg : r.failures)  // an exception inside float-split is counted as one here

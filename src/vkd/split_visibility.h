@@ -4,9 +4,11 @@
 // plane frame; for a viewpoint v, every other triangle is clipped to the pyramid conv(v, R) over
 // the receiver R and centrally projected onto R's plane; the visible part is R minus the union of
 // these convex shadows, kept as disjoint convex pieces (a convex difference splits a piece along
-// the shadow's edges). Instantiated with `double` it is the `float-split` estimator, whose errors
-// and failures on stiff geometry are what the exact path is for; with `mpq_class` it is exact and
-// serves as an independent check of the reference's CGAL Boolean operations.
+// the shadow's edges). Instantiated with `mpq_class` it is exact and serves as an independent
+// check of the reference's CGAL Boolean operations (tests/src/split_visibility_test.cpp). Its
+// free templates (ring_area2, convex_hull, split_convex) are also the convex splitting of the
+// double-precision shadow overlay (src/fast/shadow_regions.*: mc-cv and float-split); the class
+// in double was the first float-split (slower than exact on Sponza, with piece-budget failures).
 // All coordinates are local to x (p - x): exact for mpq_class, rounded once for double.
 #pragma once
 #include <algorithm>

@@ -77,7 +77,7 @@ TEST_CASE("piece_shadows: a square occluder's shadow on a floor is its central p
     CHECK(edge_on[i].rings.empty());
   }
   // A candidate budget of 0 makes every piece whole.
-  const auto tight = fast::piece_shadows(s, pieces, k, x, {v}, 0);
+  const auto tight = fast::piece_shadows(s, pieces, k, x, {v}, fast::ShadowOptions{nullptr, 0});
   for (const auto& p : tight) CHECK(p.whole);
 }
 

@@ -21,6 +21,8 @@
 #include "fast/counter_rng.h"
 #include "fast/embree_scene.h"
 #include "fast/estimator.h"
+#include "fast/float_split.h"
+#include "fast/triangle_bvh.h"
 #include "fast/surface_sampler.h"
 #include "vkd/case.h"
 
@@ -255,14 +257,17 @@ void bench_grazing() {
 // 6. The exact-speed issue's three Sponza query sets: exact (the query and the correct rounding
 // of every factor, as `vkd factor` does) against mc at 512 samples, per query on one core, in the
 // same run; the median and total ratios; then the exact set on 2 cores (queries in parallel).
-double exact_time(const ExactReference& ref, const Case& c, const Query& q) {
+// The exact factors (full, observer, ancestors) of one query, rounded to double, and its time.
+double exact_time(const ExactReference& ref, const Case& c, const Query& q, std::vector<double>* values = nullptr) {
   auto t0 = Clock::now();
   const ExactQueryResult r = ref.query(c.kernel, q.x, c.observer, q.ancestors, {});
-  double sink = r.full.factor.to_double() + r.full.area.to_double();
-  if (r.observer) sink += r.observer->factor.to_double() + r.observer->area.to_double();
-  for (const auto& d : r.ancestors) sink += d.factor.to_double() + d.area.to_double();
+  std::vector<double> v{r.full.factor.to_double()};
+  double sink = v[0] + r.full.area.to_double();
+  if (r.observer) v.push_back(r.observer->factor.to_double()), sink += r.observer->area.to_double();
+  for (const auto& d : r.ancestors) v.push_back(d.factor.to_double()), sink += d.area.to_double();
   const double t = since(t0);
   if (!(sink >= 0)) std::printf("    (negative factor?)\n");
+  if (values) *values = std::move(v);
   return t;
 }
 
@@ -274,12 +279,32 @@ double median(std::vector<double> v) {
 
 void bench_query_set(const Case& c, const std::string& label, const fast::EmbreeScene& rays, const ExactReference& ref) {
   auto mc = fast::make_estimator("mc");
-  std::vector<double> te, tm, ratio;
+  std::vector<double> te, tm, ratio, tfs;
+  std::size_t fs_fail = 0;
+  double fs_err = 0;
+  const fast::TriangleBvh bvh(c.scene.triangles);
+  const fast::FastScene fscene{c.scene.triangles, rays, &bvh};
   tbb::task_arena one(1);
   for (std::size_t qi = 0; qi < c.queries.size(); ++qi) {
     const Query& q = c.queries[qi];
     double e = 0;
-    one.execute([&] { e = exact_time(ref, c, q); });
+    std::vector<double> ev;
+    one.execute([&] { e = exact_time(ref, c, q, &ev); });
+    // float-split on the same query (one core): time, failures, error against exact (relative to
+    // the exact factor; an exact zero against the full factor).
+    fast::FloatSplitEstimate fs;
+    const auto tf0 = Clock::now();
+    one.execute([&] { fs = fast::float_split(fscene, c.kernel, q.x, c.observer, q.ancestors); });
+    const double tf = since(tf0);
+    std::vector<double> fv{fs.estimate.full.value};
+    if (fs.estimate.observer) fv.push_back(fs.estimate.observer->value);
+    for (const auto& a : fs.estimate.ancestors) fv.push_back(a.value);
+    double err = fv.size() == ev.size() ? 0 : HUGE_VAL;
+    for (std::size_t i = 0; i < fv.size() && i < ev.size(); ++i)
+      err = std::max(err, std::fabs(fv[i] - ev[i]) / (ev[i] != 0 ? std::fabs(ev[i]) : ev[0]));
+    tfs.push_back(tf);
+    fs_fail += fs.failures.size();
+    fs_err = std::max(fs_err, err);
     const int reps = 10;
     auto t0 = Clock::now();
     for (int s = 0; s < reps; ++s)
@@ -288,7 +313,8 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
     te.push_back(e);
     tm.push_back(m);
     ratio.push_back(e / m);
-    std::printf("    %s query %zu: exact %.3g s, mc(512) %.3g s, exact/mc %.1f\n", label.c_str(), qi, e, m, e / m);
+    std::printf("    %s query %zu: exact %.3g s, mc(512) %.3g s, exact/mc %.1f; float-split %.3g s (exact/float-split %.1f), "
+                "%zu failures, error %.2g\n", label.c_str(), qi, e, m, e / m, tf, e / tf, fs.failures.size(), err);
   }
   double se = 0, sm = 0;
   for (std::size_t i = 0; i < te.size(); ++i) se += te[i], sm += tm[i];
@@ -307,6 +333,10 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
               "exact/mc median %.1f, total %.1f; exact on 2 cores %.3g s against %.3g s on one (speed-up %.2f)\n",
               label.c_str(), c.queries.size(), c.kernel.h[0], *std::min_element(te.begin(), te.end()),
               *std::max_element(te.begin(), te.end()), median(te), median(tm), median(ratio), se / sm, t2, se, se / t2);
+  const double sf = std::accumulate(tfs.begin(), tfs.end(), 0.0);
+  std::printf("[6] %s float-split: %.3g s in all against exact's %.3g s (exact / float-split %.1f), median %.3g s; "
+              "%zu failures; largest error against exact %.2g\n",
+              label.c_str(), sf, se, se / sf, median(tfs), fs_fail, fs_err);
 }
 
 // The set as a case file (so that `vkd factor` can run it), next to the benchmark's binary.

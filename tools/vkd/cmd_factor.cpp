@@ -13,6 +13,7 @@
 #include "fast/estimator.h"
 #include "fast/factor_method.h"
 #include "fast/float_split.h"
+#include "fast/triangle_bvh.h"
 
 #include <tbb/parallel_for.h>
 
@@ -125,7 +126,8 @@ int run_factor(const FactorOptions& o) {
     }
   } else if (method == FactorMethod::FloatSplit) {
     fast::EmbreeScene rays(c.scene.triangles);
-    const fast::FastScene fs{c.scene.triangles, rays};
+    const fast::TriangleBvh bvh(c.scene.triangles);
+    const fast::FastScene fs{c.scene.triangles, rays, &bvh};
     std::size_t failed = 0;
     for (std::size_t qi : mine) {
       const auto& q = c.queries[qi];
