@@ -49,6 +49,9 @@ for m in mc mc-stratified mc-cv; do
   "$vkd" factor "$case_file" --method $m --samples 4096 --seed 9 --threads 2 >"$tmp/t2.json"
   if cmp -s "$tmp/t1.json" "$tmp/t2.json"; then echo "ok   $m identical with 1 and 2 threads"; else echo "FAIL $m differs with 1 and 2 threads"; fails=$((fails + 1)); fi
 done
+"$vkd" factor "$case_file" --method float-split --threads 1 >"$tmp/t1.json"
+"$vkd" factor "$case_file" --method float-split --threads 2 >"$tmp/t2.json"
+if cmp -s "$tmp/t1.json" "$tmp/t2.json"; then echo "ok   float-split identical with 1 and 2 threads"; else echo "FAIL float-split differs with 1 and 2 threads"; fails=$((fails + 1)); fi
 # a stderr too large for the gate
 "$vkd" factor "$case_file" --method mc --samples 16 --seed 1 --out "$tmp/mc16.json"
 expect "check fails on stderr above --max-rel-stderr" 1 "$vkd" check "$case_file" "$tmp/mc16.json"

@@ -128,10 +128,15 @@ int run_factor(const FactorOptions& o) {
     fast::EmbreeScene rays(c.scene.triangles);
     const fast::TriangleBvh bvh(c.scene.triangles);
     const fast::FastScene fs{c.scene.triangles, rays, &bvh};
+    // Queries in parallel, written in case order (deterministic: the values do not depend on the
+    // number of threads).
+    std::vector<fast::FloatSplitEstimate> rs(mine.size());
+    tbb::parallel_for(std::size_t(0), mine.size(), [&](std::size_t i) {
+      const auto& q = c.queries[mine[i]];
+      rs[i] = fast::float_split(fs, c.kernel, q.x, c.observer, q.ancestors);
+    }, tbb::simple_partitioner());
     std::size_t failed = 0;
-    for (std::size_t qi : mine) {
-      const auto& q = c.queries[qi];
-      fast::FloatSplitEstimate r = fast::float_split(fs, c.kernel, q.x, c.observer, q.ancestors);
+    for (const fast::FloatSplitEstimate& r : rs) {
       ojson jq = fast::estimate_json(r.estimate, o.timing);
       jq.erase("samples");
       jq["pieces"] = r.pieces;
