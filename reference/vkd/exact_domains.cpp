@@ -25,6 +25,7 @@
 #include "vkd/plane_frame.h"
 #include "vkd/polygon_integral.h"
 #include "vkd/shadow_arrangement.h"    // shadows, their arrangement, winding numbers
+#include "vkd/split_visibility.h"      // convex splitting in double (the guide of shadows())
 
 namespace vkd {
 
@@ -129,11 +130,124 @@ struct ExactReference::Impl {
     }
   }
 
+  // The guide of shadows() (double precision; it decides nothing): the shadows of the candidates on
+  // receiver r from v (each clipped to the receiver's side of its plane and to the pyramid over
+  // its ring, then projected), and, if one seems to hold the whole ring, that one; else, if they
+  // seem to cover the ring together (what they leave is below 1e-9 of its area), the candidates
+  // that do it, taken largest shadow first and kept when they cut what is left. nullopt when they
+  // seem not to, or when what is left splits into more than kGuidePieces convex pieces (a receiver
+  // partly visible: the guide gives up early).
+  static constexpr std::size_t kGuideMin = 8, kGuidePieces = 24;
+  std::optional<std::vector<std::size_t>> cover_guess(const Receiver& r, const Vec3& v,
+                                                      const std::vector<std::size_t>& cands) const {
+    using P2 = Pt2<double>;
+    const int fi = r.frame.i, fj = r.frame.j;
+    const Vec3 N{r.frame.N[0].get_d(), r.frame.N[1].get_d(), r.frame.N[2].get_d()};
+    const Vec3 A{r.frame.A[0].get_d(), r.frame.A[1].get_d(), r.frame.A[2].get_d()};
+    const double sv = dot(N, v - A);
+    if (!(std::fabs(sv) > 0)) return std::nullopt;
+    const double sg = sv > 0 ? 1 : -1;
+    std::vector<Vec3> R3;
+    Vec3 c{0, 0, 0};
+    for (const auto& q : r.ring3) {
+      R3.push_back({q[0].get_d(), q[1].get_d(), q[2].get_d()});
+      c = c + (1.0 / double(r.ring3.size())) * R3.back();
+    }
+    std::vector<Vec3> side;
+    for (std::size_t e = 0; e < R3.size(); ++e) {
+      Vec3 m = cross(R3[e] - v, R3[(e + 1) % R3.size()] - v);
+      if (dot(m, c - v) < 0) m = -1.0 * m;
+      side.push_back(m);
+    }
+    auto clip = [](std::vector<Vec3>& poly, std::vector<Vec3>& tmp, auto g) {
+      tmp.clear();
+      for (std::size_t i = 0; i < poly.size(); ++i) {
+        const Vec3 &a = poly[i], &b = poly[(i + 1) % poly.size()];
+        const double ga = g(a), gb = g(b);
+        if (ga >= 0) tmp.push_back(a);
+        if ((ga >= 0) != (gb >= 0)) tmp.push_back(a + (ga / (ga - gb)) * (b - a));
+      }
+      poly.swap(tmp);
+    };
+    struct Shadow2 {
+      double area2;
+      std::size_t o;
+      std::vector<P2> ring;
+    };
+    std::vector<P2> rest0;  // the ring in double
+    for (const auto& p : r.ring) rest0.push_back({p[0].get_d(), p[1].get_d()});
+    std::vector<Shadow2> sh;
+    std::vector<Vec3> poly, tmp;
+    for (std::size_t o : cands) {
+      if (o == r.t) continue;
+      const Triangle& T = scene.triangles[o];
+      poly.assign(T.begin(), T.end());
+      clip(poly, tmp, [&](const Vec3& q) { return sg * dot(N, q - A); });
+      for (const Vec3& m : side) {
+        if (poly.size() < 3) break;
+        clip(poly, tmp, [&](const Vec3& q) { return dot(m, q - v); });
+      }
+      if (poly.size() < 3) continue;
+      std::vector<P2> pts;
+      bool ok = true;
+      for (const Vec3& q : poly) {
+        const double gap = sv - dot(N, q - A);
+        if (!(gap * sg > 0)) ok = false;
+        const Vec3 p = v + (sv / gap) * (q - v);
+        pts.push_back({p[fi], p[fj]});
+      }
+      if (!ok) continue;
+      std::vector<P2> hull = convex_hull(std::move(pts));
+      if (hull.size() < 3) continue;
+      const double a2 = ring_area2(hull);
+      if (!(a2 > 0)) continue;
+      bool covers = true;  // one shadow seems to hold the whole ring: try it alone
+      for (std::size_t e = 0; e < hull.size() && covers; ++e)
+        for (const P2& q : rest0)
+          if (cross2(hull[e], hull[(e + 1) % hull.size()], q) < 0) {
+            covers = false;
+            break;
+          }
+      if (covers) return std::vector<std::size_t>{o};
+      sh.push_back({a2, o, std::move(hull)});
+    }
+    std::sort(sh.begin(), sh.end(), [](const Shadow2& a, const Shadow2& b) { return a.area2 > b.area2 || (a.area2 == b.area2 && a.o < b.o); });
+    std::vector<std::vector<P2>> rest{rest0}, next, outside;
+    const double whole = ring_area2(rest[0]);
+    if (!(whole > 0)) return std::nullopt;
+    std::vector<std::size_t> few;
+    for (const Shadow2& S : sh) {
+      next.clear();
+      bool cut = false;
+      for (auto& P : rest) {
+        outside.clear();
+        const std::vector<P2> in = split_convex(P, S.ring, outside);
+        if (in.size() >= 3 && ring_area2(in) > 0) {
+          cut = true;
+          for (auto& q : outside) next.push_back(std::move(q));
+        } else {
+          next.push_back(std::move(P));
+        }
+      }
+      rest.swap(next);
+      if (!cut) continue;
+      few.push_back(S.o);
+      double left = 0;
+      for (const auto& P : rest) left += ring_area2(P);
+      if (left <= 1e-9 * whole) {
+        std::sort(few.begin(), few.end());
+        return few;
+      }
+      if (rest.size() > kGuidePieces) return std::nullopt;
+    }
+    return std::nullopt;
+  }
+
   // What viewpoint v casts on receiver r (exact; every predicate is CGAL's filtered exact
   // arithmetic on lazy numbers built from the double inputs, no epsilon). Each scene vertex is
   // projected once per (receiver, viewpoint); a cut of an occluder edge by the receiver plane is
   // built once for both triangles sharing that edge, so that their common shadow edge cancels.
-  ShadowSet shadows(const Receiver& r, const Vec3& vd) const {
+  ShadowSet shadows(const Receiver& r, const Vec3& vd, const std::vector<std::size_t>* only = nullptr) const {
     ShadowSet out;
     const Q3 v = q3(vd);
     const IK::Point_3 vk(vd[0], vd[1], vd[2]);
@@ -170,15 +284,33 @@ struct ExactReference::Impl {
       for (const auto& h : planes) all_planes.push_back(&h);
     }
     std::vector<std::size_t> cands;
-    PolytopeTraversal<Primitive, TriIt> trav{all_planes, CGAL::Bbox_3(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]),
-                                             tris.begin(), cands};
-    tree.traversal(PolytopeQuery{}, trav);
-    std::sort(cands.begin(), cands.end());
+    if (only) {
+      cands = *only;
+    } else {
+      PolytopeTraversal<Primitive, TriIt> trav{all_planes, CGAL::Bbox_3(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]),
+                                               tris.begin(), cands};
+      tree.traversal(PolytopeQuery{}, trav);
+      std::sort(cands.begin(), cands.end());
+    }
     if (r.work) {
       ++r.work->passes;
       r.work->candidates += cands.size();
     }
     if (cands.empty()) return out;
+    // A guide in double precision (decides nothing): when the candidates' shadows seem to cover
+    // the receiver, the few that seem to do it are tried first. If their exact shadows leave no
+    // part of the receiver visible, no part is visible from v at all (the visible part only
+    // shrinks as shadows are added), and the other candidates are never projected.
+    if (!only && r.filters && cands.size() >= kGuideMin) {
+      if (const std::optional<std::vector<std::size_t>> few = cover_guess(r, vd, cands)) {
+        ShadowSet s = shadows(r, vd, &*few);
+        if (!s.hides_all && !split_receiver(r, {&s}, Q3{}, Q3{}, false, nullptr, nullptr)) {
+          s.hides_all = true;
+          s.net.clear();
+        }
+        if (s.hides_all) return s;
+      }
+    }
 
     // Projected vertices are lazy exact numbers (CGAL Epeck): an interval now, the exact rational
     // only if a predicate's filter fails or the point ends on a piece that is integrated.
@@ -387,20 +519,21 @@ struct ExactReference::Impl {
   // boundary and the surviving shadow edges, faces labelled by winding numbers.
   // `within`: the region of an earlier arrangement takes the place of the receiver (its boundary
   // edges carry the receiver winding); `region`: where to leave this arrangement's visible region.
-  void split_receiver(const Receiver& r, const std::vector<const ShadowSet*>& sets, const Q3& x, const Q3& invh,
+  // Returns whether some part is visible.
+  bool split_receiver(const Receiver& r, const std::vector<const ShadowSet*>& sets, const Q3& x, const Q3& invh,
                       bool keep, Domain* vis, Domain* hid, const VisibleRegion* within = nullptr,
                       VisibleRegion* region = nullptr) const {
     bool none = true;
     for (const ShadowSet* s : sets) {
       if (s->hides_all) {
         if (hid) integrate(r.frame, {r.ring}, x, invh, r.t, keep, *hid, r.filters);
-        return;
+        return false;
       }
       none = none && s->no_edges();
     }
     if (none) {
       if (vis) integrate(r.frame, {r.ring}, x, invh, r.t, keep, *vis, r.filters);
-      return;
+      return true;
     }
     std::vector<ArrCurve> curves;
     std::map<ShadowSet::Key, EP2> canon;  // one object per viewpoint-independent point across the sets
@@ -465,9 +598,11 @@ struct ExactReference::Impl {
       region->valid = true;
       region->canon = std::move(canon);
     }
+    bool visible = false;
     for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
       const Region g = f->data().region;
       if (f->is_unbounded()) continue;
+      visible = visible || g == Region::Visible;
       if (region && g == Region::Visible) {  // the face lies on the left of each of its halfedges
         auto add = [&](Arrangement::Ccb_halfedge_circulator c) {
           const auto first = c;
@@ -488,6 +623,7 @@ struct ExactReference::Impl {
       }
       integrate(r.frame, rings, x, invh, r.t, keep, *d, r.filters);
     }
+    return visible;
   }
 
   // Clips every candidate triangle to the box lo..hi.
