@@ -17,6 +17,14 @@ namespace {
 
 bool plane_contains(const Triangle& T, const Vec3& v) { return dot(cross(T[1] - T[0], T[2] - T[0]), v - T[0]) == 0; }
 
+// The larger side of a ring's bounding box.
+double extent(const std::vector<Pt2<double>>& r) {
+  double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL};
+  for (const auto& p : r)
+    for (int m = 0; m < 2; ++m) lo[m] = std::min(lo[m], p[m]), hi[m] = std::max(hi[m], p[m]);
+  return std::max(hi[0] - lo[0], hi[1] - lo[1]);
+}
+
 // The failure checks of a finished estimate.
 void check(const QueryEstimate& e, std::vector<std::string>& failures) {
   auto bad = [](double v) { return !std::isfinite(v); };
@@ -59,7 +67,8 @@ FloatSplitEstimate float_split(const FastScene& s, const KernelBox& k, const Vec
       // Column 0: the observer (view 0); column j: ancestor j (views 0 and j).
       std::vector<double> F(nv, 0.0), A(nv, 0.0);
       std::vector<ShadowFragment> frags;
-      std::vector<char> sees(nv);
+      std::vector<char> sees(nv), hid(nv);
+      std::vector<double> pf(nv), pa(nv);
       for (std::size_t i = 0; i < pieces.size(); ++i) {
         const ClippedPiece& P = pieces[i];
         const Triangle& T = s.triangles[P.triangle];
@@ -75,18 +84,31 @@ FloatSplitEstimate float_split(const FastScene& s, const KernelBox& k, const Vec
         }
         const std::size_t none = std::numeric_limits<std::size_t>::max();
         if (!shadow_overlay(P, sh, frags, none, none, true)) throw std::logic_error("shadow_overlay refused with no budget");
-        const double piece_area2 = ring_area2(P.ring);
+        // Per view: the visible fragments' closed forms, and whether any fragment is hidden. A
+        // sliver (below 1e-13 of the piece's area, or thinner than 1e-10 of the piece's extent:
+        // twice its area over its own extent) is a gap of rounding width between adjacent shadows,
+        // not a visible part: taken as hidden. A view that has nothing of the piece
+        // hidden but slivers takes the piece's own closed form (as `full` does: a factor then
+        // never exceeds another by rounding).
+        const double piece_area2 = ring_area2(P.ring), piece_extent = extent(P.ring);
+        std::fill(pf.begin(), pf.end(), 0.0), std::fill(pa.begin(), pa.end(), 0.0), std::fill(hid.begin(), hid.end(), 0);
         for (const ShadowFragment& f : frags) {
-          const bool y_hidden = std::binary_search(f.views.begin(), f.views.end(), 0u);
-          // A sliver (below 1e-13 of the piece's area) is a gap of rounding width between
-          // adjacent shadows, not a visible part: taken as hidden.
-          if (y_hidden || ring_area2(f.ring) < 1e-13 * piece_area2) continue;
-          const PieceValues<double> v = fragment_closed_form(P, f.ring, k);
-          ++out.pieces;
-          for (std::size_t w = 0; w < nv; ++w)
-            if (sees[w] && !std::binary_search(f.views.begin(), f.views.end(), std::uint32_t(w)))
-              F[w] += v.factor, A[w] += v.area;
+          const double a2 = ring_area2(f.ring);
+          const bool sliver = a2 < 1e-13 * piece_area2 || a2 < 1e-10 * piece_extent * extent(f.ring);
+          bool used = false;
+          PieceValues<double> v{0, 0};
+          for (std::size_t w = 0; w < nv; ++w) {
+            if (!sees[w]) continue;
+            const bool hidden = std::binary_search(f.views.begin(), f.views.end(), 0u) ||
+                                std::binary_search(f.views.begin(), f.views.end(), std::uint32_t(w));
+            if (hidden && !sliver) hid[w] = 1;
+            if (hidden || sliver) continue;
+            if (!used) v = fragment_closed_form(P, f.ring, k), used = true, ++out.pieces;
+            pf[w] += v.factor, pa[w] += v.area;
+          }
         }
+        for (std::size_t w = 0; w < nv; ++w)
+          if (sees[w]) F[w] += hid[w] ? pf[w] : P.factor, A[w] += hid[w] ? pa[w] : P.area;
       }
       e.observer = Value{F[0], 0};
       e.area_observer = A[0];

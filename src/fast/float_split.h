@@ -22,8 +22,9 @@ namespace vkd::fast {
 /// 1e-12 relative cast nothing, as coplanar ones do in the exact reference), each shadowed piece
 /// cut into convex fragments labelled by the views that cannot see them (shadow_overlay, no
 /// budget), and the fragments visible to a factor's views summed in closed form
-/// (fragment_closed_form); a fragment below 1e-13 of its piece's area (a gap of rounding width
-/// between adjacent shadows) is taken as hidden. A shadow cast from within 1e-9 of the viewpoint's level above a piece
+/// (fragment_closed_form); a fragment below 1e-13 of its piece's area or thinner than 1e-10 of
+/// its extent (a gap of rounding width between adjacent shadows) is taken as hidden, and a view
+/// with nothing hidden on a piece takes the piece's own closed form. A shadow cast from within 1e-9 of the viewpoint's level above a piece
 /// (projection from the apex) is a failure ("apex"): that piece is then taken as unshadowed.
 /// \warning double precision throughout the visibility: shadow edges within rounding of the exact
 /// ones.

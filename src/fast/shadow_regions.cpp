@@ -191,6 +191,21 @@ Box2 bounds(const std::vector<Pt2<double>>& r) {
 bool apart(const Box2& a, const Box2& b) {
   return a.hi[0] < b.lo[0] || b.hi[0] < a.lo[0] || a.hi[1] < b.lo[1] || b.hi[1] < a.lo[1];
 }
+// Removes the vertices of a convex ring that lie within 1e-12 of its extent from the previous kept
+// one: two projections of one point, or a clip point next to a vertex, differ by rounding, and
+// the line through them has an arbitrary direction. As a splitting polygon (split_convex) such an
+// edge would cut away a part of what it holds.
+void drop_short_edges(std::vector<Pt2<double>>& r) {
+  if (r.size() < 2) return;
+  const Box2 b = bounds(r);
+  const double ext = std::max(b.hi[0] - b.lo[0], b.hi[1] - b.lo[1]), tol = 1e-12 * ext;
+  std::vector<Pt2<double>> out;
+  for (const auto& p : r)
+    if (out.empty() || std::fabs(p[0] - out.back()[0]) > tol || std::fabs(p[1] - out.back()[1]) > tol) out.push_back(p);
+  while (out.size() > 1 && std::fabs(out[0][0] - out.back()[0]) <= tol && std::fabs(out[0][1] - out.back()[1]) <= tol)
+    out.pop_back();
+  r.swap(out);
+}
 }  // namespace
 
 bool shadow_overlay(const ClippedPiece& piece, const PieceShadows& sh, std::vector<ShadowFragment>& out,
@@ -203,10 +218,12 @@ bool shadow_overlay(const ClippedPiece& piece, const PieceShadows& sh, std::vect
     std::vector<Pt2<double>> S;
     for (const auto& q : sh.rings[r]) S.push_back(piece.frame.project(q));
     S = convex_hull(std::move(S));  // rounded projections of a convex polygon may not be convex
+    drop_short_edges(S);
     if (S.size() < 3) continue;
     // Within the piece: exact shadows are, rounded ones (thin pieces' side planes) may not be.
     outside.clear();
     S = split_convex(S, piece.ring, outside);
+    drop_short_edges(S);
     if (S.size() < 3 || !(ring_area2(S) > 0)) continue;
     const Box2 bs = bounds(S);
     const std::uint32_t w = sh.view[r];

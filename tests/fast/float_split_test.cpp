@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <random>
 #include <sstream>
@@ -94,4 +95,19 @@ TEST_CASE("float-split equals exact to 1e-9 on random grid-snapped scenes", "[fa
     os << "seed " << seed << ", " << s.triangles.size() << " triangles";
     compare(s, k, x, y, anc, 1e-9, os.str());
   }
+}
+
+TEST_CASE("float-split equals exact to 1e-9 on Sponza pixels, with no failure", "[shared][sponza][float-split]") {
+  const char* env = std::getenv("VKD_SHARED_DIR");
+  const Scene s = load_mesh(std::string(env ? env : VKD_SHARED_DIR) + "/scenes/sponza.obj");
+  // First hits of the bench's 256 x 256 image camera (tools/bench/run sponza-image), h = 2. The
+  // first one is a receiver with a near-duplicate vertex in a shadow's clipped ring (a tiny edge
+  // of arbitrary direction once cut a visible part away: 7.8e-5 relative); the second had
+  // factors of exact 0 and 7.7e-4 where gaps of rounding width between shadows counted.
+  const Vec3 y{-80, 25, 5};
+  const std::vector<Vec3> anc{{28.87, 65.63, -28.3}, {-28.12, 87.58, -12.61}};
+  const KernelBox k{{2, 2, 2}};
+  for (const Vec3& x : {Vec3{-24.616177044602246, 6.523356086795012, 15.343773188644876},
+                        Vec3{-10.840375638894159, 27.77049108384817, -27.68323464468532}})
+    compare(s, k, x, y, anc, 1e-9, "sponza");
 }
