@@ -159,16 +159,6 @@ struct ExactReference::Impl {
       if (dot(m, c - v) < 0) m = -1.0 * m;
       side.push_back(m);
     }
-    auto clip = [](std::vector<Vec3>& poly, std::vector<Vec3>& tmp, auto g) {
-      tmp.clear();
-      for (std::size_t i = 0; i < poly.size(); ++i) {
-        const Vec3 &a = poly[i], &b = poly[(i + 1) % poly.size()];
-        const double ga = g(a), gb = g(b);
-        if (ga >= 0) tmp.push_back(a);
-        if ((ga >= 0) != (gb >= 0)) tmp.push_back(a + (ga / (ga - gb)) * (b - a));
-      }
-      poly.swap(tmp);
-    };
     struct Shadow2 {
       double area2;
       std::size_t o;
@@ -182,10 +172,10 @@ struct ExactReference::Impl {
       if (o == r.t) continue;
       const Triangle& T = scene.triangles[o];
       poly.assign(T.begin(), T.end());
-      clip(poly, tmp, [&](const Vec3& q) { return sg * dot(N, q - A); });
+      clip_half_space(poly, tmp, [&](const Vec3& q) { return sg * dot(N, q - A); });
       for (const Vec3& m : side) {
         if (poly.size() < 3) break;
-        clip(poly, tmp, [&](const Vec3& q) { return dot(m, q - v); });
+        clip_half_space(poly, tmp, [&](const Vec3& q) { return dot(m, q - v); });
       }
       if (poly.size() < 3) continue;
       std::vector<P2> pts;

@@ -15,8 +15,6 @@ namespace vkd::fast {
 
 namespace {
 
-bool plane_contains(const Triangle& T, const Vec3& v) { return dot(cross(T[1] - T[0], T[2] - T[0]), v - T[0]) == 0; }
-
 // The larger side of a ring's bounding box.
 double extent(const std::vector<Pt2<double>>& r) {
   double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL};

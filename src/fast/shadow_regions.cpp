@@ -12,21 +12,6 @@ namespace vkd::fast {
 
 namespace {
 
-// Sutherland-Hodgman: keeps the part of the convex polygon `poly` where g >= 0 (g affine).
-template <class G>
-void clip_half_space(std::vector<Vec3>& poly, std::vector<Vec3>& tmp, const G& g) {
-  tmp.clear();
-  const std::size_t n = poly.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& a = poly[i];
-    const Vec3& b = poly[(i + 1) % n];
-    const double ga = g(a), gb = g(b);
-    if (ga >= 0) tmp.push_back(a);
-    if ((ga >= 0) != (gb >= 0)) tmp.push_back(a + (ga / (ga - gb)) * (b - a));
-  }
-  poly.swap(tmp);
-}
-
 double ring_area(const std::vector<Vec3>& r) {
   Vec3 s{0, 0, 0};
   for (std::size_t e = 1; e + 1 < r.size(); ++e) s = s + cross(r[e] - r[0], r[e + 1] - r[0]);
@@ -105,10 +90,6 @@ Shadow shadow_of(const Triangle& T, const Pyramid& P, std::vector<Vec3>& poly, s
   return ring_area(poly) > 0 ? Shadow::Polygon : Shadow::None;
 }
 
-}  // namespace
-
-namespace {
-
 // The shadows of the candidates `cand` (scene indices) cast from view w on every piece, into `per`.
 // `limit`: more candidates than that make every piece not seen edge-on whole (mc-cv's budget).
 void cast_on_pieces(const FastScene& s, const std::vector<ClippedPiece>& pieces, const Vec3& x,
@@ -131,7 +112,7 @@ void cast_on_pieces(const FastScene& s, const std::vector<ClippedPiece>& pieces,
     const Vec3 N = cross(RT[1] - RT[0], RT[2] - RT[0]);
     // Seen edge-on (the integrand's test, on the scene coordinates): nothing visible from v,
     // nor, for an ancestor, from the observer.
-    if (dot(N, views[0] - RT[0]) == 0 || dot(N, view - RT[0]) == 0 || !make_pyramid(pieces[i], N, v, P)) continue;
+    if (plane_contains(RT, views[0]) || plane_contains(RT, view) || !make_pyramid(pieces[i], N, v, P)) continue;
     if (opt.degenerate_unshadowed && P.side.size() < 3) continue;
     if (cand.size() > limit) {
       per[i].whole = true;
@@ -158,16 +139,14 @@ std::vector<PieceShadows> piece_shadows(const FastScene& s, const std::vector<Cl
   std::vector<PieceShadows> per(np);
   for (std::size_t w = 0; w < views.size(); ++w) {
     const Vec3& view = views[w];
-    Vec3 lo = x - k.h, hi = x + k.h;
+    Vec3 lo = x - k.h, hi = x + k.h;  // then the bounding box of conv(v, B(x))
+    for (int m = 0; m < 3; ++m) lo[m] = std::min(lo[m], view[m]), hi[m] = std::max(hi[m], view[m]);
     std::vector<std::size_t> cand;
     std::size_t limit = 0;
     if (opt.bvh) {  // the view's shadow volume conv(v, B(x)), no budget
-      const std::vector<HalfSpace> hull = view_hull(view, lo, hi);
-      for (int m = 0; m < 3; ++m) lo[m] = std::min(lo[m], view[m]), hi[m] = std::max(hi[m], view[m]);
-      cand = opt.bvh->in_polytope(hull, lo, hi);
+      cand = opt.bvh->in_polytope(view_hull(view, x - k.h, x + k.h), lo, hi);
       limit = cand.size();
     } else {
-      for (int m = 0; m < 3; ++m) lo[m] = std::min(lo[m], view[m]), hi[m] = std::max(hi[m], view[m]);
       limit = std::min(opt.budget, opt.max_pairs / std::max<std::size_t>(1, np));
       cand = s.rays.box_candidates(lo, hi, limit);
     }

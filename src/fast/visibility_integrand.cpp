@@ -2,11 +2,6 @@
 
 namespace vkd::fast {
 
-namespace {
-// The plane of triangle T contains v (double orientation, the reference's edge-on test).
-bool plane_contains(const Triangle& T, const Vec3& v) { return dot(cross(T[1] - T[0], T[2] - T[0]), v - T[0]) == 0; }
-}  // namespace
-
 VisibilityIntegrand::VisibilityIntegrand(const EmbreeScene& rays, const std::vector<Triangle>& triangles,
                                          const std::vector<ClippedPiece>& pieces, const KernelBox& k, const Vec3& x,
                                          const std::optional<Vec3>& y, const std::vector<Vec3>& ancestors)

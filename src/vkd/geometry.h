@@ -40,4 +40,24 @@ inline double dot(const Vec3& a, const Vec3& b) { return dot3(a, b); }
 inline Vec3 cross(const Vec3& a, const Vec3& b) { return cross3(a, b); }
 inline bool finite(const Vec3& a) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
 
+/// True when v lies on the plane of T, evaluated in double (N . (v - T0) == 0 with N the cross
+/// product of T's edges): the fast paths' edge-on test (the exact reference decides it exactly).
+inline bool plane_contains(const Triangle& T, const Vec3& v) { return dot(cross(T[1] - T[0], T[2] - T[0]), v - T[0]) == 0; }
+
+/// Sutherland-Hodgman in double: keeps the part of the convex polygon `poly` where g >= 0 (g
+/// affine); `tmp` is scratch space.
+template <class G>
+void clip_half_space(std::vector<Vec3>& poly, std::vector<Vec3>& tmp, const G& g) {
+  tmp.clear();
+  const std::size_t n = poly.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& a = poly[i];
+    const Vec3& b = poly[(i + 1) % n];
+    const double ga = g(a), gb = g(b);
+    if (ga >= 0) tmp.push_back(a);
+    if ((ga >= 0) != (gb >= 0)) tmp.push_back(a + (ga / (ga - gb)) * (b - a));
+  }
+  poly.swap(tmp);
+}
+
 }  // namespace vkd
