@@ -51,8 +51,8 @@ void compare(const Scene& scene, const KernelBox& k, const Vec3& x, const std::o
 
 TEST_CASE("float-split equals exact to 1e-12 on every repository and stiff case", "[fast][float-split]") {
   namespace fs = std::filesystem;
-  std::vector<std::string> files;
-  for (const char* dir : {"cases/default", "cases/half", "cases/occlusion", "cases/shutter", "cases/cornell", "cases/stiff"})
+  std::vector<std::string> files;  // cases/cornell uses the shared Cornell box: the [shared] test below
+  for (const char* dir : {"cases/default", "cases/half", "cases/occlusion", "cases/shutter", "cases/stiff"})
     for (const auto& e : fs::directory_iterator(std::string(VKD_SOURCE_DIR) + "/" + dir))
       if (e.path().extension() == ".json") files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
@@ -95,6 +95,11 @@ TEST_CASE("float-split equals exact to 1e-9 on random grid-snapped scenes", "[fa
     os << "seed " << seed << ", " << s.triangles.size() << " triangles";
     compare(s, k, x, y, anc, 1e-9, os.str());
   }
+}
+
+TEST_CASE("float-split equals exact to 1e-12 on cases/cornell (the shared Cornell box)", "[shared][cornell][float-split]") {
+  const Case c = load_case(std::string(VKD_SOURCE_DIR) + "/cases/cornell/case.json");
+  for (const Query& q : c.queries) compare(c.scene, c.kernel, q.x, c.observer, q.ancestors, 1e-12, "cases/cornell");
 }
 
 TEST_CASE("float-split equals exact to 1e-9 on Sponza pixels, with no failure", "[shared][sponza][float-split]") {
