@@ -20,12 +20,12 @@
 #include <cmath>
 
 #include "vkd/candidate_traversal.h"   // the AABB tree and its polytope traversal
+#include "vkd/cover_guess.h"           // the double guide of a pass
 #include "vkd/exact_piece.h"
 #include "vkd/exact_rational.h"        // exact rationals and certified filters
 #include "vkd/plane_frame.h"
 #include "vkd/polygon_integral.h"
 #include "vkd/shadow_arrangement.h"    // shadows, their arrangement, winding numbers
-#include "vkd/split_visibility.h"      // convex splitting in double (the guide of shadows())
 
 namespace vkd {
 
@@ -130,107 +130,15 @@ struct ExactReference::Impl {
     }
   }
 
-  // The guide of shadows() (double precision; it decides nothing): the shadows of the candidates on
-  // receiver r from v (each clipped to the receiver's side of its plane and to the pyramid over
-  // its ring, then projected), and, if one seems to hold the whole ring, that one; else, if they
-  // seem to cover the ring together (what they leave is below 1e-9 of its area), the candidates
-  // that do it, taken largest shadow first and kept when they cut what is left. nullopt when they
-  // seem not to, or when what is left splits into more than kGuidePieces convex pieces (a receiver
-  // partly visible: the guide gives up early).
-  static constexpr std::size_t kGuideMin = 8, kGuidePieces = 24;
-  std::optional<std::vector<std::size_t>> cover_guess(const Receiver& r, const Vec3& v,
-                                                      const std::vector<std::size_t>& cands) const {
-    using P2 = Pt2<double>;
-    const int fi = r.frame.i, fj = r.frame.j;
-    const Vec3 N{r.frame.N[0].get_d(), r.frame.N[1].get_d(), r.frame.N[2].get_d()};
-    const Vec3 A{r.frame.A[0].get_d(), r.frame.A[1].get_d(), r.frame.A[2].get_d()};
-    const double sv = dot(N, v - A);
-    if (!(std::fabs(sv) > 0)) return std::nullopt;
-    const double sg = sv > 0 ? 1 : -1;
-    std::vector<Vec3> R3;
-    Vec3 c{0, 0, 0};
-    for (const auto& q : r.ring3) {
-      R3.push_back({q[0].get_d(), q[1].get_d(), q[2].get_d()});
-      c = c + (1.0 / double(r.ring3.size())) * R3.back();
-    }
-    std::vector<Vec3> side;
-    for (std::size_t e = 0; e < R3.size(); ++e) {
-      Vec3 m = cross(R3[e] - v, R3[(e + 1) % R3.size()] - v);
-      if (dot(m, c - v) < 0) m = -1.0 * m;
-      side.push_back(m);
-    }
-    struct Shadow2 {
-      double area2;
-      std::size_t o;
-      std::vector<P2> ring;
-    };
-    std::vector<P2> rest0;  // the ring in double
-    for (const auto& p : r.ring) rest0.push_back({p[0].get_d(), p[1].get_d()});
-    std::vector<Shadow2> sh;
-    std::vector<Vec3> poly, tmp;
-    for (std::size_t o : cands) {
-      if (o == r.t) continue;
-      const Triangle& T = scene.triangles[o];
-      poly.assign(T.begin(), T.end());
-      clip_half_space(poly, tmp, [&](const Vec3& q) { return sg * dot(N, q - A); });
-      for (const Vec3& m : side) {
-        if (poly.size() < 3) break;
-        clip_half_space(poly, tmp, [&](const Vec3& q) { return dot(m, q - v); });
-      }
-      if (poly.size() < 3) continue;
-      std::vector<P2> pts;
-      bool ok = true;
-      for (const Vec3& q : poly) {
-        const double gap = sv - dot(N, q - A);
-        if (!(gap * sg > 0)) ok = false;
-        const Vec3 p = v + (sv / gap) * (q - v);
-        pts.push_back({p[fi], p[fj]});
-      }
-      if (!ok) continue;
-      std::vector<P2> hull = convex_hull(std::move(pts));
-      if (hull.size() < 3) continue;
-      const double a2 = ring_area2(hull);
-      if (!(a2 > 0)) continue;
-      bool covers = true;  // one shadow seems to hold the whole ring: try it alone
-      for (std::size_t e = 0; e < hull.size() && covers; ++e)
-        for (const P2& q : rest0)
-          if (cross2(hull[e], hull[(e + 1) % hull.size()], q) < 0) {
-            covers = false;
-            break;
-          }
-      if (covers) return std::vector<std::size_t>{o};
-      sh.push_back({a2, o, std::move(hull)});
-    }
-    std::sort(sh.begin(), sh.end(), [](const Shadow2& a, const Shadow2& b) { return a.area2 > b.area2 || (a.area2 == b.area2 && a.o < b.o); });
-    std::vector<std::vector<P2>> rest{rest0}, next, outside;
-    const double whole = ring_area2(rest[0]);
-    if (!(whole > 0)) return std::nullopt;
-    std::vector<std::size_t> few;
-    for (const Shadow2& S : sh) {
-      next.clear();
-      bool cut = false;
-      for (auto& P : rest) {
-        outside.clear();
-        const std::vector<P2> in = split_convex(P, S.ring, outside);
-        if (in.size() >= 3 && ring_area2(in) > 0) {
-          cut = true;
-          for (auto& q : outside) next.push_back(std::move(q));
-        } else {
-          next.push_back(std::move(P));
-        }
-      }
-      rest.swap(next);
-      if (!cut) continue;
-      few.push_back(S.o);
-      double left = 0;
-      for (const auto& P : rest) left += ring_area2(P);
-      if (left <= 1e-9 * whole) {
-        std::sort(few.begin(), few.end());
-        return few;
-      }
-      if (rest.size() > kGuidePieces) return std::nullopt;
-    }
-    return std::nullopt;
+  // The receiver in double for the guide (cover_guess.h).
+  static GuideReceiver guide_receiver(const Receiver& r) {
+    GuideReceiver g;
+    g.triangle = r.t;
+    g.i = r.frame.i, g.j = r.frame.j;
+    for (int m = 0; m < 3; ++m) g.N[m] = r.frame.N[m].get_d(), g.A[m] = r.frame.A[m].get_d();
+    for (const auto& q : r.ring3) g.ring3.push_back({q[0].get_d(), q[1].get_d(), q[2].get_d()});
+    for (const auto& p : r.ring) g.ring.push_back({p[0].get_d(), p[1].get_d()});
+    return g;
   }
 
   // What viewpoint v casts on receiver r (exact; every predicate is CGAL's filtered exact
@@ -291,8 +199,8 @@ struct ExactReference::Impl {
     // the receiver, the few that seem to do it are tried first. If their exact shadows leave no
     // part of the receiver visible, no part is visible from v at all (the visible part only
     // shrinks as shadows are added), and the other candidates are never projected.
-    if (!only && r.filters && cands.size() >= kGuideMin) {
-      if (const std::optional<std::vector<std::size_t>> few = cover_guess(r, vd, cands)) {
+    if (!only && r.filters && cands.size() >= kGuideMinCandidates) {
+      if (const std::optional<std::vector<std::size_t>> few = cover_guess(guide_receiver(r), vd, scene.triangles, cands)) {
         ShadowSet s = shadows(r, vd, &*few);
         if (!s.hides_all && !split_receiver(r, {&s}, Q3{}, Q3{}, false, nullptr, nullptr)) {
           s.hides_all = true;

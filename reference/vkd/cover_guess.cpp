@@ -1,0 +1,100 @@
+#include "vkd/cover_guess.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "vkd/split_visibility.h"
+
+namespace vkd {
+
+std::optional<std::vector<std::size_t>> cover_guess(const GuideReceiver& r, const Vec3& v, const std::vector<Triangle>& tris,
+                                                    const std::vector<std::size_t>& cands) {
+  using P2 = Pt2<double>;
+  const int fi = r.i, fj = r.j;
+  const Vec3 &N = r.N, &A = r.A;
+  const double sv = dot(N, v - A);
+  if (!(std::fabs(sv) > 0)) return std::nullopt;
+  const double sg = sv > 0 ? 1 : -1;
+  const std::vector<Vec3>& R3 = r.ring3;
+  Vec3 c{0, 0, 0};
+  for (const Vec3& q : R3) c = c + (1.0 / double(R3.size())) * q;
+  std::vector<Vec3> side;
+  for (std::size_t e = 0; e < R3.size(); ++e) {
+    Vec3 m = cross(R3[e] - v, R3[(e + 1) % R3.size()] - v);
+    if (dot(m, c - v) < 0) m = -1.0 * m;
+    side.push_back(m);
+  }
+  struct Shadow2 {
+    double area2;
+    std::size_t o;
+    std::vector<P2> ring;
+  };
+  const std::vector<P2>& rest0 = r.ring;
+  std::vector<Shadow2> sh;
+  std::vector<Vec3> poly, tmp;
+  for (std::size_t o : cands) {
+    if (o == r.triangle) continue;
+    const Triangle& T = tris[o];
+    poly.assign(T.begin(), T.end());
+    clip_half_space(poly, tmp, [&](const Vec3& q) { return sg * dot(N, q - A); });
+    for (const Vec3& m : side) {
+      if (poly.size() < 3) break;
+      clip_half_space(poly, tmp, [&](const Vec3& q) { return dot(m, q - v); });
+    }
+    if (poly.size() < 3) continue;
+    std::vector<P2> pts;
+    bool ok = true;
+    for (const Vec3& q : poly) {
+      const double gap = sv - dot(N, q - A);
+      if (!(gap * sg > 0)) ok = false;
+      const Vec3 p = v + (sv / gap) * (q - v);
+      pts.push_back({p[fi], p[fj]});
+    }
+    if (!ok) continue;
+    std::vector<P2> hull = convex_hull(std::move(pts));
+    if (hull.size() < 3) continue;
+    const double a2 = ring_area2(hull);
+    if (!(a2 > 0)) continue;
+    bool covers = true;  // one shadow seems to hold the whole ring: try it alone
+    for (std::size_t e = 0; e < hull.size() && covers; ++e)
+      for (const P2& q : rest0)
+        if (cross2(hull[e], hull[(e + 1) % hull.size()], q) < 0) {
+          covers = false;
+          break;
+        }
+    if (covers) return std::vector<std::size_t>{o};
+    sh.push_back({a2, o, std::move(hull)});
+  }
+  std::sort(sh.begin(), sh.end(), [](const Shadow2& a, const Shadow2& b) { return a.area2 > b.area2 || (a.area2 == b.area2 && a.o < b.o); });
+  std::vector<std::vector<P2>> rest{rest0}, next, outside;
+  const double whole = ring_area2(rest[0]);
+  if (!(whole > 0)) return std::nullopt;
+  std::vector<std::size_t> few;
+  for (const Shadow2& S : sh) {
+    next.clear();
+    bool cut = false;
+    for (auto& P : rest) {
+      outside.clear();
+      const std::vector<P2> in = split_convex(P, S.ring, outside);
+      if (in.size() >= 3 && ring_area2(in) > 0) {
+        cut = true;
+        for (auto& q : outside) next.push_back(std::move(q));
+      } else {
+        next.push_back(std::move(P));
+      }
+    }
+    rest.swap(next);
+    if (!cut) continue;
+    few.push_back(S.o);
+    double left = 0;
+    for (const auto& P : rest) left += ring_area2(P);
+    if (left <= 1e-9 * whole) {
+      std::sort(few.begin(), few.end());
+      return few;
+    }
+    if (rest.size() > kGuideMaxPieces) return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+}  // namespace vkd
