@@ -34,8 +34,10 @@ struct PhotonVisibility {
 /// What one query cost the engine (vkd factor --stats): where the time of an exact query goes.
 struct ExactStats {
   std::size_t receivers = 0;     ///< scene triangles whose part in B(x) has area
-  std::size_t passes = 0;        ///< (receiver, viewpoint) shadow computations that traversed the tree
-  std::size_t candidates = 0;    ///< occluder candidates the traversals returned
+  /// (receiver, viewpoint) shadow computations: each traversal of the tree, and each exact check
+  /// of the few candidates that the double guide proposes (cover_guess.h)
+  std::size_t passes = 0;
+  std::size_t candidates = 0;    ///< occluder candidates of those passes
   std::size_t shadows = 0;       ///< shadows kept (meeting the receiver's cover, not hiding it whole)
   std::size_t arrangements = 0;  ///< receivers split by an arrangement of shadow edges
   std::size_t curves = 0;        ///< segments inserted into those arrangements
