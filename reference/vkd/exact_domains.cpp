@@ -66,6 +66,7 @@ struct Receiver {
   QRing cover;  // ccw, projection coordinates
   std::vector<Q3> cover3;
   Q3 cover_centroid;
+  GuideReceiver guide;  // the receiver rounded to double, for the guide of each pass (cover_guess.h)
 };
 
 }  // namespace
@@ -130,17 +131,6 @@ struct ExactReference::Impl {
     }
   }
 
-  // The receiver in double for the guide (cover_guess.h).
-  static GuideReceiver guide_receiver(const Receiver& r) {
-    GuideReceiver g;
-    g.triangle = r.t;
-    g.i = r.frame.i, g.j = r.frame.j;
-    for (int m = 0; m < 3; ++m) g.N[m] = r.frame.N[m].get_d(), g.A[m] = r.frame.A[m].get_d();
-    for (const auto& q : r.ring3) g.ring3.push_back({q[0].get_d(), q[1].get_d(), q[2].get_d()});
-    for (const auto& p : r.ring) g.ring.push_back({p[0].get_d(), p[1].get_d()});
-    return g;
-  }
-
   // What viewpoint v casts on receiver r (exact; every predicate is CGAL's filtered exact
   // arithmetic on lazy numbers built from the double inputs, no epsilon). Each scene vertex is
   // projected once per (receiver, viewpoint); a cut of an occluder edge by the receiver plane is
@@ -200,7 +190,7 @@ struct ExactReference::Impl {
     // part of the receiver visible, no part is visible from v at all (the visible part only
     // shrinks as shadows are added), and the other candidates are never projected.
     if (!only && r.filters && cands.size() >= kGuideMinCandidates) {
-      if (const std::optional<std::vector<std::size_t>> few = cover_guess(guide_receiver(r), vd, scene.triangles, cands)) {
+      if (const std::optional<std::vector<std::size_t>> few = cover_guess(r.guide, vd, scene.triangles, cands)) {
         ShadowSet s = shadows(r, vd, &*few);
         if (!s.hides_all && !split_receiver(r, {&s}, Q3{}, Q3{}, false, nullptr, nullptr)) {
           s.hides_all = true;
@@ -556,6 +546,12 @@ struct ExactReference::Impl {
       for (int m = 0; m < 3; ++m) r.cover_centroid[m] /= Q(long(cover.size()));
       r.ring = ring;
       for (const auto& p : ring) r.ring3.push_back(r.frame.lift(p));
+      GuideReceiver& g = r.guide;
+      g.triangle = t;
+      g.i = r.frame.i, g.j = r.frame.j;
+      for (int m = 0; m < 3; ++m) g.N[m] = r.frame.N[m].get_d(), g.A[m] = r.frame.A[m].get_d();
+      for (const auto& q : r.ring3) g.ring3.push_back({q[0].get_d(), q[1].get_d(), q[2].get_d()});
+      for (const auto& p : r.ring) g.ring.push_back({p[0].get_d(), p[1].get_d()});
       rs.push_back(std::move(r));
     }
     return rs;
@@ -574,6 +570,15 @@ struct ExactReference::Impl {
     return !(has_pos && has_neg);
   }
 };
+
+std::vector<double> rounded_factors(const ExactQueryResult& r) {
+  std::vector<double> v{r.full.factor.to_double()};
+  if (r.observer) {
+    v.push_back(r.observer->factor.to_double());
+    for (const auto& d : r.ancestors) v.push_back(d.factor.to_double());
+  }
+  return v;
+}
 
 ExactReference::ExactReference(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
 ExactReference::~ExactReference() = default;

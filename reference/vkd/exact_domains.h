@@ -55,6 +55,10 @@ struct ExactQueryResult {
   double time_s = 0;
 };
 
+/// The factors of a query rounded to double (SqrtSum::to_double), in output order: full, then
+/// (with an observer) the observer and the ancestors.
+std::vector<double> rounded_factors(const ExactQueryResult& r);
+
 /// The exact reference over one scene: an AABB tree over its triangles is built once.
 class ExactReference {
  public:

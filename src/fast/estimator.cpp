@@ -114,6 +114,15 @@ std::vector<ClippedPiece> box_polygons(const FastScene& s, const KernelBox& k, c
   return pieces;
 }
 
+std::vector<double> factor_values(const QueryEstimate& e) {
+  std::vector<double> v{e.full.value};
+  if (e.observer) {
+    v.push_back(e.observer->value);
+    for (const auto& a : e.ancestors) v.push_back(a.value);
+  }
+  return v;
+}
+
 QueryEstimate new_estimate(const std::vector<ClippedPiece>& pieces, std::size_t samples) {
   QueryEstimate e;
   e.samples = long(samples);

@@ -53,6 +53,10 @@ struct QueryEstimate {
   double time_s = 0;
 };
 
+/// The factors of an estimate in the exact output's order: full, then (with an observer) the
+/// observer and the ancestors.
+std::vector<double> factor_values(const QueryEstimate& e);
+
 /// The scene a run works on: its triangles and their Embree BVH (built once).
 class TriangleBvh;
 struct FastScene {

@@ -33,14 +33,12 @@ std::string joined(const std::vector<std::string>& v) {
 }
 
 std::vector<double> flat(const fast::QueryEstimate& e, std::vector<double>* se) {
-  std::vector<double> v{e.full.value};
   se->assign(1, e.full.stderr_);
   if (e.observer) {
-    v.push_back(e.observer->value);
     se->push_back(e.observer->stderr_);
-    for (const auto& a : e.ancestors) v.push_back(a.value), se->push_back(a.stderr_);
+    for (const auto& a : e.ancestors) se->push_back(a.stderr_);
   }
-  return v;
+  return fast::factor_values(e);
 }
 
 std::string factor_name(std::size_t f) {
@@ -101,11 +99,7 @@ Report build_report(const std::vector<std::string>& case_paths, const ReportSett
       // The exact factors, once per query.
       const auto t0 = std::chrono::steady_clock::now();
       const ExactQueryResult ex = ref.query(c.kernel, q.x, c.observer, q.ancestors, {});
-      std::vector<double> exact{ex.full.factor.to_double()};
-      if (ex.observer) {
-        exact.push_back(ex.observer->factor.to_double());
-        for (const auto& a : ex.ancestors) exact.push_back(a.factor.to_double());
-      }
+      const std::vector<double> exact = rounded_factors(ex);
       const double et = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       exact_time += et;
       progress(++done, total);

@@ -25,16 +25,11 @@ namespace {
 void compare(const Scene& scene, const KernelBox& k, const Vec3& x, const std::optional<Vec3>& y,
              const std::vector<Vec3>& anc, double rtol, const std::string& what) {
   ExactReference ref(scene);
-  const ExactQueryResult ex = ref.query(k, x, y, anc, {});
-  std::vector<double> e{ex.full.factor.to_double()};
-  if (ex.observer) e.push_back(ex.observer->factor.to_double());
-  for (const auto& d : ex.ancestors) e.push_back(d.factor.to_double());
+  const std::vector<double> e = rounded_factors(ref.query(k, x, y, anc, {}));
   fast::EmbreeScene rays(scene.triangles);
   const fast::TriangleBvh bvh(scene.triangles);
   const fast::FloatSplitEstimate fs = fast::float_split({scene.triangles, rays, &bvh}, k, x, y, anc);
-  std::vector<double> f{fs.estimate.full.value};
-  if (fs.estimate.observer) f.push_back(fs.estimate.observer->value);
-  for (const auto& a : fs.estimate.ancestors) f.push_back(a.value);
+  const std::vector<double> f = fast::factor_values(fs.estimate);
   CAPTURE(what, x[0], x[1], x[2], k.h[0], k.h[1], k.h[2]);
   std::string failures;
   for (const auto& m : fs.failures) failures += m + "; ";

@@ -261,10 +261,11 @@ void bench_grazing() {
 double exact_time(const ExactReference& ref, const Case& c, const Query& q, std::vector<double>* values = nullptr) {
   auto t0 = Clock::now();
   const ExactQueryResult r = ref.query(c.kernel, q.x, c.observer, q.ancestors, {});
-  std::vector<double> v{r.full.factor.to_double()};
-  double sink = v[0] + r.full.area.to_double();
-  if (r.observer) v.push_back(r.observer->factor.to_double()), sink += r.observer->area.to_double();
-  for (const auto& d : r.ancestors) v.push_back(d.factor.to_double()), sink += d.area.to_double();
+  std::vector<double> v = rounded_factors(r);
+  double sink = r.full.area.to_double();
+  for (double f : v) sink += f;
+  if (r.observer) sink += r.observer->area.to_double();
+  for (const auto& d : r.ancestors) sink += d.area.to_double();
   const double t = since(t0);
   if (!(sink >= 0)) std::printf("    (negative factor?)\n");
   if (values) *values = std::move(v);
@@ -277,12 +278,12 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-void bench_query_set(const Case& c, const std::string& label, const fast::EmbreeScene& rays, const ExactReference& ref) {
+void bench_query_set(const Case& c, const std::string& label, const fast::EmbreeScene& rays, const fast::TriangleBvh& bvh,
+                     const ExactReference& ref) {
   auto mc = fast::make_estimator("mc");
   std::vector<double> te, tm, ratio, tfs;
   std::size_t fs_fail = 0;
   double fs_err = 0;
-  const fast::TriangleBvh bvh(c.scene.triangles);
   const fast::FastScene fscene{c.scene.triangles, rays, &bvh};
   tbb::task_arena one(1);
   for (std::size_t qi = 0; qi < c.queries.size(); ++qi) {
@@ -296,9 +297,7 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
     const auto tf0 = Clock::now();
     one.execute([&] { fs = fast::float_split(fscene, c.kernel, q.x, c.observer, q.ancestors); });
     const double tf = since(tf0);
-    std::vector<double> fv{fs.estimate.full.value};
-    if (fs.estimate.observer) fv.push_back(fs.estimate.observer->value);
-    for (const auto& a : fs.estimate.ancestors) fv.push_back(a.value);
+    const std::vector<double> fv = fast::factor_values(fs.estimate);
     double err = fv.size() == ev.size() ? 0 : HUGE_VAL;
     for (std::size_t i = 0; i < fv.size() && i < ev.size(); ++i)
       err = std::max(err, std::fabs(fv[i] - ev[i]) / (ev[i] != 0 ? std::fabs(ev[i]) : ev[0]));
@@ -400,14 +399,15 @@ Case sponza_pixels(const Case& floor, const fast::EmbreeScene& rays, std::size_t
 void bench_sponza_sets(const Case& floor, const std::string& shared) {
   const Scene& scene = floor.scene;
   fast::EmbreeScene rays(scene.triangles);
+  const fast::TriangleBvh bvh(scene.triangles);  // float-split's, for the three sets (one scene)
   ExactReference ref(scene);
-  bench_query_set(floor, "sponza floor", rays, ref);
+  bench_query_set(floor, "sponza floor", rays, bvh, ref);
   const Case pix = sponza_pixels(floor, rays, 6, 64, 48, 11);
   write_case("bench_sponza_pixels.json", pix, shared + "/scenes/sponza.obj");
-  bench_query_set(pix, "sponza pixels", rays, ref);
+  bench_query_set(pix, "sponza pixels", rays, bvh, ref);
   const Case cen = sponza_centroids(scene);
   write_case("bench_sponza_centroids.json", cen, shared + "/scenes/sponza.obj");
-  bench_query_set(cen, "sponza centroids", rays, ref);
+  bench_query_set(cen, "sponza centroids", rays, bvh, ref);
 }
 
 }  // namespace
