@@ -518,14 +518,34 @@ struct ExactReference::Impl {
   std::vector<Receiver> receivers(const Q3& lo, const Q3& hi) const {
     std::vector<Receiver> rs;
     CGAL::Bbox_3 bb(down(lo[0]), down(lo[1]), down(lo[2]), up(hi[0]), up(hi[1]), up(hi[2]));
+    // Is a double coordinate within [lo_m, hi_m]? The bounds as double intervals decide almost
+    // always; a coordinate within one ulp of a bound is compared exactly.
+    double lo_d[3][2], hi_d[3][2];
+    for (int m = 0; m < 3; ++m) {
+      lo_d[m][0] = down(lo[m]), lo_d[m][1] = up(lo[m]);
+      hi_d[m][0] = down(hi[m]), hi_d[m][1] = up(hi[m]);
+    }
+    auto inside = [&](const Vec3& p) {
+      for (int m = 0; m < 3; ++m) {
+        const bool above_lo = p[m] > lo_d[m][1] || (p[m] >= lo_d[m][0] && Q(p[m]) >= lo[m]);
+        const bool below_hi = p[m] < hi_d[m][0] || (p[m] <= hi_d[m][1] && Q(p[m]) <= hi[m]);
+        if (!above_lo || !below_hi) return false;
+      }
+      return true;
+    };
     for (std::size_t t : in_bbox(bb)) {
       Receiver r;
       r.t = t;
       QTri tr = qtri(t);
       if (!r.frame.init(tr)) continue;  // degenerate triangle: zero area
       const QRing tri_ring = r.frame.ccw_ring(tr);
-      QRing ring = simplify_ring(r.frame.clip_to_box(tri_ring, lo, hi));
-      if (ring.empty() || ring_area2(ring) == 0) continue;
+      const Triangle& td = scene.triangles[t];
+      // A triangle inside the closed box is its own clipped ring: the six half-planes keep every
+      // vertex and cut nothing, and a non-degenerate triangle has no repeated or collinear vertex
+      // in its frame (the projection along the largest |N_k| is a bijection of its plane).
+      const bool whole = inside(td[0]) && inside(td[1]) && inside(td[2]);
+      QRing ring = whole ? tri_ring : simplify_ring(r.frame.clip_to_box(tri_ring, lo, hi));
+      if (ring.empty() || (!whole && ring_area2(ring) == 0)) continue;
       QRing cover;
       if (ring == tri_ring) {
         cover = tri_ring;
@@ -537,15 +557,19 @@ struct ExactReference::Impl {
         cover = {{a0, b0}, {a1, b0}, {a1, b1}, {a0, b1}};
       }
       r.cover = cover;
-      r.cover_centroid = {0, 0, 0};
-      for (const auto& p : cover) {
-        Q3 P = r.frame.lift(p);
-        for (int m = 0; m < 3; ++m) r.cover_centroid[m] += P[m];
-        r.cover3.push_back(P);
+      if (whole) {  // the lifts of the triangle's own ring are its vertices, in ring order
+        r.cover3 = {tr[0], r.frame.N[r.frame.k] < 0 ? tr[2] : tr[1], r.frame.N[r.frame.k] < 0 ? tr[1] : tr[2]};
+      } else {
+        for (const auto& p : cover) r.cover3.push_back(r.frame.lift(p));
       }
+      r.cover_centroid = {0, 0, 0};
+      for (const Q3& P : r.cover3)
+        for (int m = 0; m < 3; ++m) r.cover_centroid[m] += P[m];
       for (int m = 0; m < 3; ++m) r.cover_centroid[m] /= Q(long(cover.size()));
       r.ring = ring;
-      for (const auto& p : ring) r.ring3.push_back(r.frame.lift(p));
+      if (whole) r.ring3 = r.cover3;
+      else
+        for (const auto& p : ring) r.ring3.push_back(r.frame.lift(p));
       GuideReceiver& g = r.guide;
       g.triangle = t;
       g.i = r.frame.i, g.j = r.frame.j;

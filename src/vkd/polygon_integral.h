@@ -21,11 +21,8 @@ template <class T>
 T simplex_kernel_integral(const std::array<Affine2<T>, 3>& L) {
   // q_m = 1 - (a + b s + c t)^2 as coefficients over s^i t^j, i + j <= 2.
   using Poly = std::array<std::array<T, 7>, 7>;
-  auto zero = [] {
-    Poly p;
-    for (auto& r : p) r.fill(T(0));
-    return p;
-  };
+  auto zero = [] { return Poly{}; };  // value-initialized: 0 for every number type used here
+  static const T kZero(0);
   auto quad = [&](const Affine2<T>& l) {
     Poly q = zero();
     const T &a = l[0], &b = l[1], &c = l[2];
@@ -41,26 +38,32 @@ T simplex_kernel_integral(const std::array<Affine2<T>, 3>& L) {
     Poly r = zero();
     for (int i = 0; i <= dp; ++i)
       for (int j = 0; i + j <= dp; ++j) {
-        if (p[i][j] == T(0)) continue;
+        if (p[i][j] == kZero) continue;
         for (int k = 0; k <= dq; ++k)
           for (int l = 0; k + l <= dq; ++l) r[i + k][j + l] += p[i][j] * q[k][l];
       }
     return r;
   };
   Poly p = mul(mul(quad(L[0]), 2, quad(L[1]), 2), 4, quad(L[2]), 2);
-  static const auto fact = [] {
+  // The monomial weights i! j! / (i + j + 2)!, computed once per number type (the same
+  // operations as on every call before: identical values, enclosures and roundings).
+  static const std::array<std::array<T, 7>, 7> W = [] {
     std::array<long, 9> f{};
     f[0] = 1;
     for (int n = 1; n < 9; ++n) f[n] = f[n - 1] * n;
-    return f;
+    std::array<std::array<T, 7>, 7> w{};
+    for (int i = 0; i <= 6; ++i)
+      for (int j = 0; i + j <= 6; ++j) {
+        w[i][j] = T(f[i] * f[j]);
+        w[i][j] /= T(f[i + j + 2]);
+      }
+    return w;
   }();
   T sum(0);
   for (int i = 0; i <= 6; ++i)
     for (int j = 0; i + j <= 6; ++j) {
-      if (p[i][j] == T(0)) continue;
-      T w = T(fact[i] * fact[j]);
-      w /= T(fact[i + j + 2]);
-      sum += p[i][j] * w;
+      if (p[i][j] == kZero) continue;
+      sum += p[i][j] * W[i][j];
     }
   return sum;
 }
