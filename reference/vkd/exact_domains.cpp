@@ -67,7 +67,15 @@ struct Receiver {
   std::vector<Q3> cover3;
   Q3 cover_centroid;
   GuideReceiver guide;  // the receiver rounded to double, for the guide of each pass (cover_guess.h)
+  Domain whole;         // the ring integrated once: the full domain's part, and any view's when it sees all or none of it
 };
+
+// Adds the factor, area and pieces of `p` to `d`.
+void append(Domain& d, const Domain& p) {
+  d.factor.add(p.factor);
+  d.area.add(p.area);
+  d.pieces.insert(d.pieces.end(), p.pieces.begin(), p.pieces.end());
+}
 
 }  // namespace
 
@@ -414,13 +422,13 @@ struct ExactReference::Impl {
     bool none = true;
     for (const ShadowSet* s : sets) {
       if (s->hides_all) {
-        if (hid) integrate(r.frame, {r.ring}, x, invh, r.t, keep, *hid, r.filters);
+        if (hid) append(*hid, r.whole);
         return false;
       }
       none = none && s->no_edges();
     }
     if (none) {
-      if (vis) integrate(r.frame, {r.ring}, x, invh, r.t, keep, *vis, r.filters);
+      if (vis) append(*vis, r.whole);
       return true;
     }
     std::vector<ArrCurve> curves;
@@ -694,7 +702,11 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
     r.filters = opt.filters;
     r.work = &work;
   }
-  for (const auto& r : rs) impl_->integrate(r.frame, {r.ring}, x, invh, r.t, opt.keep_pieces, res.full, opt.filters);
+  tbb::parallel_for(std::size_t(0), rs.size(), [&](std::size_t i) {
+    Receiver& r = rs[i];
+    impl_->integrate(r.frame, {r.ring}, x, invh, r.t, opt.keep_pieces, r.whole, opt.filters);
+  });
+  for (const auto& r : rs) append(res.full, r.whole);
 
   if (!yd) {
     res.skipped.push_back("observer: no observer given");
@@ -713,11 +725,7 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
                             vr.empty() ? nullptr : &vr[i]);
     });
     auto gather = [](const std::vector<Domain>& parts, Domain& d) {
-      for (const auto& p : parts) {
-        d.factor.add(p.factor);
-        d.area.add(p.area);
-        d.pieces.insert(d.pieces.end(), p.pieces.begin(), p.pieces.end());
-      }
+      for (const auto& p : parts) append(d, p);
     };
     res.observer.emplace();
     gather(dy, *res.observer);
