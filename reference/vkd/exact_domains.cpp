@@ -20,6 +20,7 @@
 #include <cmath>
 
 #include "vkd/candidate_traversal.h"   // the AABB tree and its polytope traversal
+#include "vkd/cover_check.h"           // the exact check of the guide's proposal
 #include "vkd/cover_guess.h"           // the double guide of a pass
 #include "vkd/exact_piece.h"
 #include "vkd/exact_rational.h"        // exact rationals and certified filters
@@ -66,6 +67,7 @@ struct Receiver {
   QRing cover;  // ccw, projection coordinates
   std::vector<Q3> cover3;
   Q3 cover_centroid;
+  std::vector<Vec3> ring_points;  // when the ring is the whole scene triangle: its vertices, in ring order
   GuideReceiver guide;  // the receiver rounded to double, for the guide of each pass (cover_guess.h)
   Domain whole;         // the ring integrated once: the full domain's part, and any view's when it sees all or none of it
 };
@@ -194,17 +196,32 @@ struct ExactReference::Impl {
     }
     if (cands.empty()) return out;
     // A guide in double precision (decides nothing): when the candidates' shadows seem to cover
-    // the receiver, the few that seem to do it are tried first. If their exact shadows leave no
-    // part of the receiver visible, no part is visible from v at all (the visible part only
+    // the receiver, the few that seem to do it are tried first, by the exact cover check (no
+    // point constructed) or, if that gives up, by their exact shadows' arrangement. If they leave
+    // no part of the receiver visible, no part is visible from v at all (the visible part only
     // shrinks as shadows are added), and the other candidates are never projected.
     if (!only && r.filters && cands.size() >= kGuideMinCandidates) {
       if (const std::optional<std::vector<std::size_t>> few = cover_guess(r.guide, vd, scene.triangles, cands)) {
-        ShadowSet s = shadows(r, vd, &*few);
-        if (!s.hides_all && !split_receiver(r, {&s}, Q3{}, Q3{}, false, nullptr, nullptr)) {
-          s.hides_all = true;
-          s.net.clear();
+        // First without constructing a point (cover_check.h): decided unless the pieces multiply.
+        CoverCheck check(r.frame, r.ring, r.ring_points, vd);
+        bool decided = true;
+        for (std::size_t o : *few)
+          if (o != r.t && !(decided = check.subtract(scene.triangles[o]))) break;
+        if (decided && check.empty()) {
+          out.any = true;
+          out.hides_all = true;
+          return out;
         }
-        if (s.hides_all) return s;
+        if (!decided) {  // the pieces multiplied: the few's exact shadows, arranged
+          ShadowSet s = shadows(r, vd, &*few);
+          if (!s.hides_all && !split_receiver(r, {&s}, Q3{}, Q3{}, false, nullptr, nullptr)) {
+            s.hides_all = true;
+            s.net.clear();
+          }
+          if (s.hides_all) return s;
+        }
+        // Decided and something is left: the few do not hide the receiver; every candidate is
+        // projected below.
       }
     }
 
@@ -575,6 +592,8 @@ struct ExactReference::Impl {
         for (int m = 0; m < 3; ++m) r.cover_centroid[m] += P[m];
       for (int m = 0; m < 3; ++m) r.cover_centroid[m] /= Q(long(cover.size()));
       r.ring = ring;
+      if (ring == tri_ring)
+        for (const Q3& q : r.cover3) r.ring_points.push_back({q[0].get_d(), q[1].get_d(), q[2].get_d()});  // doubles: exact
       if (whole) r.ring3 = r.cover3;
       else
         for (const auto& p : ring) r.ring3.push_back(r.frame.lift(p));
