@@ -230,10 +230,17 @@ struct ExactReference::Impl {
     const int fi = r.frame.i, fj = r.frame.j;
     std::vector<EP2> cover;
     for (const auto& p : r.cover) cover.push_back(ep2(p));
-    std::vector<std::array<IV, 2>> cover_iv;
-    for (const auto& p : r.cover) cover_iv.push_back({iv(p[0]), iv(p[1])});
-    const IV3 Ni = iv3(r.frame.N), Ai = iv3(r.frame.A);
-    const IV svi = Ni[0] * (IV(vd[0]) - Ai[0]) + Ni[1] * (IV(vd[1]) - Ai[1]) + Ni[2] * (IV(vd[2]) - Ai[2]);
+    // The candidates' interval filters run unprotected (IVU) under upward-rounding scopes that
+    // hold no CGAL predicate and no plain double arithmetic (exact_rational.h).
+    std::vector<std::array<IVU, 2>> cover_iv;
+    for (const auto& p : r.cover) cover_iv.push_back({ivu(p[0]), ivu(p[1])});
+    const IVU3 Ni{ivu(r.frame.N[0]), ivu(r.frame.N[1]), ivu(r.frame.N[2])};
+    const IVU3 Ai{ivu(r.frame.A[0]), ivu(r.frame.A[1]), ivu(r.frame.A[2])};
+    IVU svi;
+    {
+      CGAL::Protect_FPU_rounding<true> upward;
+      svi = Ni[0] * (IVU(vd[0]) - Ai[0]) + Ni[1] * (IVU(vd[1]) - Ai[1]) + Ni[2] * (IVU(vd[2]) - Ai[2]);
+    }
     std::vector<EP2> ring;
     for (const auto& p : r.ring) ring.push_back(ep2(p));
 
@@ -262,9 +269,10 @@ struct ExactReference::Impl {
       // plane of the pyramid.
       const Triangle& od = scene.triangles[o];
       auto certainly_negative = [&](const Halfspace& h) {
-        return h.eval(od[0]).sup() < 0 && h.eval(od[1]).sup() < 0 && h.eval(od[2]).sup() < 0;
+        return h.eval_up(od[0]).sup() < 0 && h.eval_up(od[1]).sup() < 0 && h.eval_up(od[2]).sup() < 0;
       };
       if (r.filters) {
+        CGAL::Protect_FPU_rounding<true> upward;
         if (certainly_negative(base)) continue;
         bool outside = false;
         for (const auto& h : planes)
@@ -291,44 +299,45 @@ struct ExactReference::Impl {
       // certainly misses the cover; anything undecided goes on to the exact code).
       bool certain_below = r.filters;
       if (r.filters) {
-        IV si[3];
+        CGAL::Protect_FPU_rounding<true> upward;
+        IVU si[3];
         for (int k = 0; k < 3; ++k) {
-          si[k] = Ni[0] * (IV(od[k][0]) - Ai[0]) + Ni[1] * (IV(od[k][1]) - Ai[1]) + Ni[2] * (IV(od[k][2]) - Ai[2]);
+          si[k] = Ni[0] * (IVU(od[k][0]) - Ai[0]) + Ni[1] * (IVU(od[k][1]) - Ai[1]) + Ni[2] * (IVU(od[k][2]) - Ai[2]);
           if (os[k] == vside) {
-            const IV d = (svi - si[k]) * IV(double(sside));
+            const IVU d = (svi - si[k]) * IVU(double(sside));
             certain_below = certain_below && d.inf() > 0;
           }
         }
         if (certain_below) {
           // The base-clipped occluder's vertices, projected, as intervals.
-          std::vector<std::array<IV, 2>> P;
+          std::vector<std::array<IVU, 2>> P;
           bool defined = true;  // false when a denominator's interval holds 0: the filter then says nothing
-          auto proj = [&](const Vec3& a, const IV& sa, const Vec3& b, const IV& sb) {  // (b sa - a sb) / (sa - sb)
-            const IV den = sa - sb;
+          auto proj = [&](const Vec3& a, const IVU& sa, const Vec3& b, const IVU& sb) {  // (b sa - a sb) / (sa - sb)
+            const IVU den = sa - sb;
             if (!(den.inf() > 0 || den.sup() < 0)) {
               defined = false;
-              return std::array<IV, 2>{IV(0), IV(0)};
+              return std::array<IVU, 2>{IVU(0), IVU(0)};
             }
-            return std::array<IV, 2>{(IV(b[fi]) * sa - IV(a[fi]) * sb) / den, (IV(b[fj]) * sa - IV(a[fj]) * sb) / den};
+            return std::array<IVU, 2>{(IVU(b[fi]) * sa - IVU(a[fi]) * sb) / den, (IVU(b[fj]) * sa - IVU(a[fj]) * sb) / den};
           };
           for (int k = 0; k < 3; ++k) {
             const int l = (k + 1) % 3;
-            if (os[k] == CGAL::COPLANAR) P.push_back({IV(od[k][fi]), IV(od[k][fj])});
+            if (os[k] == CGAL::COPLANAR) P.push_back({IVU(od[k][fi]), IVU(od[k][fj])});
             else if (os[k] == vside) P.push_back(proj(vd, svi, od[k], si[k]));
             if ((os[k] == vside && os[l] == -vside) || (os[k] == -vside && os[l] == vside))
               P.push_back(proj(od[k], si[k], od[l], si[l]));
           }
-          auto orient_iv = [](const std::array<IV, 2>& a, const std::array<IV, 2>& b, const std::array<IV, 2>& c) {
+          auto orient_iv = [](const std::array<IVU, 2>& a, const std::array<IVU, 2>& b, const std::array<IVU, 2>& c) {
             return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
           };
-          IV a2(0);
+          IVU a2(0);
           for (std::size_t k = 0; k < P.size(); ++k) {
             const auto &a = P[k], &b = P[(k + 1) % P.size()];
             a2 += a[0] * b[1] - a[1] * b[0];
           }
           if (defined && P.size() >= 3 && (a2.inf() > 0 || a2.sup() < 0)) {
             if (a2.sup() < 0) std::reverse(P.begin(), P.end());
-            auto outside = [&](const std::array<IV, 2>& a, const std::array<IV, 2>& b, const std::array<IV, 2>& p) {
+            auto outside = [&](const std::array<IVU, 2>& a, const std::array<IVU, 2>& b, const std::array<IVU, 2>& p) {
               return orient_iv(a, b, p).sup() <= 0;  // certainly on the closed outer side
             };
             if (edge_separates(P, cover_iv, outside) || edge_separates(cover_iv, P, outside))

@@ -37,17 +37,28 @@ double up(const Q& q) { return std::nextafter(q.get_d(), HUGE_VAL); }
 using IV = CGAL::Interval_nt<>;  // certified interval arithmetic: a filter, never a decision
 using IV3 = std::array<IV, 3>;
 IV iv(const Q& q) { return IV(CGAL::to_interval(q)); }
+// The same arithmetic unprotected: every operation assumes rounding towards +infinity, so IVU is
+// only ever computed inside a CGAL::Protect_FPU_rounding<true> scope, and such a scope holds no
+// CGAL predicate (their static filters assume rounding to nearest) and no plain double arithmetic.
+// Protected IV sets and restores the rounding mode in every operation, which costs more than the
+// operation itself.
+using IVU = CGAL::Interval_nt<false>;
+using IVU3 = std::array<IVU, 3>;
+IVU ivu(const Q& q) { return IVU(CGAL::to_interval(q)); }
 
 // A linear functional f(q) = n . (q - o) on 3-D points, with an interval copy to filter signs.
 struct Halfspace {
   Q3 n, o;
   IV3 ni, oi;
+  IVU3 niu, oiu;        // the same intervals, for eval_up
   double nd[3], od[3];  // n and o rounded to double (relative error <= 2^-52 each): the box filter
   Halfspace(const Q3& n_, const Q3& o_) : n(n_), o(o_) { set_intervals(); }
   void set_intervals() {
     for (int m = 0; m < 3; ++m) {
       ni[m] = iv(n[m]);
       oi[m] = iv(o[m]);
+      niu[m] = IVU(ni[m].inf(), ni[m].sup());
+      oiu[m] = IVU(oi[m].inf(), oi[m].sup());
       nd[m] = n[m].get_d();
       od[m] = o[m].get_d();
     }
@@ -60,6 +71,10 @@ struct Halfspace {
   // f(q) on double input points, as an interval that certainly contains the exact value.
   IV eval(const Vec3& q) const {
     return ni[0] * (IV(q[0]) - oi[0]) + ni[1] * (IV(q[1]) - oi[1]) + ni[2] * (IV(q[2]) - oi[2]);
+  }
+  // The same, unprotected: only inside a CGAL::Protect_FPU_rounding<true> scope.
+  IVU eval_up(const Vec3& q) const {
+    return niu[0] * (IVU(q[0]) - oiu[0]) + niu[1] * (IVU(q[1]) - oiu[1]) + niu[2] * (IVU(q[2]) - oiu[2]);
   }
 };
 
