@@ -507,14 +507,17 @@ struct ExactReference::Impl {
     for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e)
       if (e->face()->data().region == e->twin()->face()->data().region) merge.push_back(e);
     for (auto e : merge) arr.remove_edge(e);
+    // A face's ring, simplified first on the lazy points (filtered exact predicates: a vertex that
+    // is dropped is never evaluated exactly), then in exact rationals.
     auto ring_of = [](Arrangement::Ccb_halfedge_const_circulator c) {
-      QRing q;
+      std::vector<EP2> e;
       const auto first = c;
-      do {
-        const EP2& p = c->source()->point();
-        q.push_back({Q(CGAL::exact(p.x())), Q(CGAL::exact(p.y()))});
-      } while (++c != first);
-      return simplify_ring(q);
+      do e.push_back(c->source()->point());
+      while (++c != first);
+      e = simplify_ring(e, [](const EP2& a, const EP2& b, const EP2& p) { return CGAL::collinear(a, b, p); });
+      QRing q;
+      for (const EP2& p : e) q.push_back({Q(CGAL::exact(p.x())), Q(CGAL::exact(p.y()))});
+      return q;
     };
     if (region) {
       region->valid = true;

@@ -34,14 +34,12 @@ Q3 q3(const Vec3& v) { return {Q(v[0]), Q(v[1]), Q(v[2])}; }
 double down(const Q& q) { return std::nextafter(q.get_d(), -HUGE_VAL); }
 double up(const Q& q) { return std::nextafter(q.get_d(), HUGE_VAL); }
 
-using IV = CGAL::Interval_nt<>;  // certified interval arithmetic: a filter, never a decision
-using IV3 = std::array<IV, 3>;
-IV iv(const Q& q) { return IV(CGAL::to_interval(q)); }
-// The same arithmetic unprotected: every operation assumes rounding towards +infinity, so IVU is
-// only ever computed inside a CGAL::Protect_FPU_rounding<true> scope, and such a scope holds no
-// CGAL predicate (their static filters assume rounding to nearest) and no plain double arithmetic.
-// Protected IV sets and restores the rounding mode in every operation, which costs more than the
-// operation itself.
+// Certified interval arithmetic (a filter, never a decision), unprotected: every operation
+// assumes rounding towards +infinity, so an IVU is only ever computed inside a
+// CGAL::Protect_FPU_rounding<true> scope, and such a scope holds no CGAL predicate (their static
+// filters assume rounding to nearest) and no plain double arithmetic. (CGAL's protected
+// Interval_nt<true> sets and restores the rounding mode in every operation, which costs more than
+// the operation.) Conversions (ivu, IVU(double)) are exact or outward in any mode.
 using IVU = CGAL::Interval_nt<false>;
 using IVU3 = std::array<IVU, 3>;
 IVU ivu(const Q& q) { return IVU(CGAL::to_interval(q)); }
@@ -49,16 +47,13 @@ IVU ivu(const Q& q) { return IVU(CGAL::to_interval(q)); }
 // A linear functional f(q) = n . (q - o) on 3-D points, with an interval copy to filter signs.
 struct Halfspace {
   Q3 n, o;
-  IV3 ni, oi;
-  IVU3 niu, oiu;        // the same intervals, for eval_up
+  IVU3 niu, oiu;        // n and o as intervals
   double nd[3], od[3];  // n and o rounded to double (relative error <= 2^-52 each): the box filter
   Halfspace(const Q3& n_, const Q3& o_) : n(n_), o(o_) { set_intervals(); }
   void set_intervals() {
     for (int m = 0; m < 3; ++m) {
-      ni[m] = iv(n[m]);
-      oi[m] = iv(o[m]);
-      niu[m] = IVU(ni[m].inf(), ni[m].sup());
-      oiu[m] = IVU(oi[m].inf(), oi[m].sup());
+      niu[m] = ivu(n[m]);
+      oiu[m] = ivu(o[m]);
       nd[m] = n[m].get_d();
       od[m] = o[m].get_d();
     }
@@ -68,11 +63,8 @@ struct Halfspace {
     set_intervals();
   }
   Q eval(const Q3& q) const { return dot3(n, sub3(q, o)); }
-  // f(q) on double input points, as an interval that certainly contains the exact value.
-  IV eval(const Vec3& q) const {
-    return ni[0] * (IV(q[0]) - oi[0]) + ni[1] * (IV(q[1]) - oi[1]) + ni[2] * (IV(q[2]) - oi[2]);
-  }
-  // The same, unprotected: only inside a CGAL::Protect_FPU_rounding<true> scope.
+  // f(q) on a double point, as an interval that certainly holds the exact value; only inside a
+  // CGAL::Protect_FPU_rounding<true> scope.
   IVU eval_up(const Vec3& q) const {
     return niu[0] * (IVU(q[0]) - oiu[0]) + niu[1] * (IVU(q[1]) - oiu[1]) + niu[2] * (IVU(q[2]) - oiu[2]);
   }
@@ -95,10 +87,6 @@ double upper_bound_on_box(const Halfspace& h, const CGAL::Bbox_3& b) {
   return sum + (16 * 0x1p-53 * mag + 1e-300);
 }
 
-IV3 iv3(const Q3& q) { return {iv(q[0]), iv(q[1]), iv(q[2])}; }
-IV eval_iv(const Halfspace& h, const IV3& q) {
-  return h.ni[0] * (q[0] - h.oi[0]) + h.ni[1] * (q[1] - h.oi[1]) + h.ni[2] * (q[2] - h.oi[2]);
-}
 
 // Clips a convex 3-D polygon by f >= 0 (Sutherland-Hodgman, exact). An interval filter first
 // settles the common cases where every vertex is certainly inside or certainly outside.
@@ -107,10 +95,16 @@ std::vector<Q3> clip3(const std::vector<Q3>& poly, const Halfspace& h) {
   const std::size_t n = poly.size();
   if (n == 0) return out;
   bool all_in = true, all_out = true;
-  for (const auto& p : poly) {
-    IV f = eval_iv(h, iv3(p));
-    all_in = all_in && f.inf() >= 0;
-    all_out = all_out && f.sup() < 0;
+  std::vector<IVU3> pi;
+  pi.reserve(n);
+  for (const auto& p : poly) pi.push_back({ivu(p[0]), ivu(p[1]), ivu(p[2])});
+  {
+    CGAL::Protect_FPU_rounding<true> upward;  // for the unprotected intervals (IVU)
+    for (const IVU3& p : pi) {
+      const IVU f = h.niu[0] * (p[0] - h.oiu[0]) + h.niu[1] * (p[1] - h.oiu[1]) + h.niu[2] * (p[2] - h.oiu[2]);
+      all_in = all_in && f.inf() >= 0;
+      all_out = all_out && f.sup() < 0;
+    }
   }
   if (all_in) return poly;
   if (all_out) return out;
@@ -134,19 +128,21 @@ std::vector<Q3> clip3(const std::vector<Q3>& poly, const Halfspace& h) {
 }
 
 // Removes repeated and collinear vertices; returns a ring with >= 3 vertices or an empty one.
-QRing simplify_ring(const QRing& in) {
-  QRing r;
+// `collinear(a, b, c)` is the exact test; the ring's points are compared exactly (==).
+template <class P, class Collinear>
+std::vector<P> simplify_ring(const std::vector<P>& in, const Collinear& collinear) {
+  std::vector<P> r;
   for (auto& p : in)
-    if (r.empty() || r.back() != p) r.push_back(p);
+    if (r.empty() || !(r.back() == p)) r.push_back(p);
   while (r.size() > 1 && r.front() == r.back()) r.pop_back();
   bool changed = true;
   while (changed && r.size() >= 3) {
     changed = false;
     for (std::size_t i = 0; i < r.size() && r.size() >= 3; ++i) {
-      const QP2& a = r[(i + r.size() - 1) % r.size()];
-      const QP2& b = r[i];
-      const QP2& c = r[(i + 1) % r.size()];
-      if (cross2(a, b, c) == 0) {
+      const P& a = r[(i + r.size() - 1) % r.size()];
+      const P& b = r[i];
+      const P& c = r[(i + 1) % r.size()];
+      if (collinear(a, b, c)) {
         r.erase(r.begin() + long(i));
         changed = true;
         break;
@@ -155,6 +151,9 @@ QRing simplify_ring(const QRing& in) {
   }
   if (r.size() < 3) r.clear();
   return r;
+}
+QRing simplify_ring(const QRing& in) {
+  return simplify_ring(in, [](const QP2& a, const QP2& b, const QP2& c) { return cross2(a, b, c) == 0; });
 }
 
 Q ring_area2(const QRing& r) {
