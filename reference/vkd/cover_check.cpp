@@ -2,6 +2,8 @@
 
 #include <CGAL/Interval_nt.h>
 
+#include "vkd/rational_interval.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -21,16 +23,7 @@ using Q3 = std::array<Q, 3>;
 using IV = CGAL::Interval_nt<false>;
 using IV3 = std::array<IV, 3>;
 
-// An interval holding q: q itself when it is a double (an integer of at most 53 bits over a
-// power of two up to 2^1074 is one, e.g. every input and zero), else get_d() widened by an ulp
-// each way (get_d() is within one ulp of q).
-IV iv(const Q& q) {
-  const double d = q.get_d();
-  if (mpz_sizeinbase(q.get_num_mpz_t(), 2) <= 53 && mpz_popcount(q.get_den_mpz_t()) == 1 &&
-      mpz_sizeinbase(q.get_den_mpz_t(), 2) <= 1000)
-    return IV(d);
-  return IV(std::nextafter(d, -HUGE_VAL), std::nextafter(d, HUGE_VAL));
-}
+IV iv(const Q& q) { return rational_interval(q); }
 IV3 iv3(const Vec3& p) { return {IV(p[0]), IV(p[1]), IV(p[2])}; }
 Q3 q3(const Vec3& p) { return {Q(p[0]), Q(p[1]), Q(p[2])}; }
 // The sign of an interval when it is certain (2 otherwise).

@@ -68,6 +68,8 @@ struct Receiver {
   std::vector<Q3> cover3;
   Q3 cover_centroid;
   std::vector<Vec3> ring_points;  // when the ring is the whole scene triangle: its vertices, in ring order
+  std::vector<std::array<IVU, 2>> cover_iv;  // the cover, N and A as intervals (the passes' filters)
+  IVU3 Ni, Ai;
   GuideReceiver guide;  // the receiver rounded to double, for the guide of each pass (cover_guess.h)
   Domain whole;         // the ring integrated once: the full domain's part, and any view's when it sees all or none of it
 };
@@ -160,10 +162,10 @@ struct ExactReference::Impl {
     // Pyramid conv(v, cover): the receiver plane (v's side) and one plane through v per edge.
     std::vector<Halfspace> planes;
     const std::size_t n = r.cover3.size();
+    planes.reserve(n);
     for (std::size_t e = 0; e < n; ++e) {
-      Halfspace h(cross3(sub3(r.cover3[e], v), sub3(r.cover3[(e + 1) % n], v)), v);
+      Halfspace& h = planes.emplace_back(cross3(sub3(r.cover3[e], v), sub3(r.cover3[(e + 1) % n], v)), v);
       if (h.eval(r.cover_centroid) < 0) h.flip();
-      planes.push_back(h);
     }
     Halfspace base(sside > 0 ? r.frame.N : Q3{-r.frame.N[0], -r.frame.N[1], -r.frame.N[2]}, r.frame.A);
     // Conservative candidates: triangles whose boxes meet the pyramid's bounding box.
@@ -232,10 +234,8 @@ struct ExactReference::Impl {
     for (const auto& p : r.cover) cover.push_back(ep2(p));
     // The candidates' interval filters run unprotected (IVU) under upward-rounding scopes that
     // hold no CGAL predicate and no plain double arithmetic (exact_rational.h).
-    std::vector<std::array<IVU, 2>> cover_iv;
-    for (const auto& p : r.cover) cover_iv.push_back({ivu(p[0]), ivu(p[1])});
-    const IVU3 Ni{ivu(r.frame.N[0]), ivu(r.frame.N[1]), ivu(r.frame.N[2])};
-    const IVU3 Ai{ivu(r.frame.A[0]), ivu(r.frame.A[1]), ivu(r.frame.A[2])};
+    const std::vector<std::array<IVU, 2>>& cover_iv = r.cover_iv;
+    const IVU3 &Ni = r.Ni, &Ai = r.Ai;
     IVU svi;
     {
       CGAL::Protect_FPU_rounding<true> upward;
@@ -609,6 +609,8 @@ struct ExactReference::Impl {
       if (whole) r.ring3 = r.cover3;
       else
         for (const auto& p : ring) r.ring3.push_back(r.frame.lift(p));
+      for (const auto& p : r.cover) r.cover_iv.push_back({ivu(p[0]), ivu(p[1])});
+      for (std::size_t m = 0; m < 3; ++m) r.Ni[m] = ivu(r.frame.N[m]), r.Ai[m] = ivu(r.frame.A[m]);
       GuideReceiver& g = r.guide;
       g.triangle = t;
       g.i = r.frame.i, g.j = r.frame.j;

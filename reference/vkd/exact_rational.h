@@ -14,6 +14,7 @@
 #include "vkd/cgal_kernel.h"
 #include "vkd/geometry.h"
 #include "vkd/polygon_integral.h"
+#include "vkd/rational_interval.h"
 
 namespace vkd::exact_detail {
 
@@ -42,7 +43,7 @@ double up(const Q& q) { return std::nextafter(q.get_d(), HUGE_VAL); }
 // the operation.) Conversions (ivu, IVU(double)) are exact or outward in any mode.
 using IVU = CGAL::Interval_nt<false>;
 using IVU3 = std::array<IVU, 3>;
-IVU ivu(const Q& q) { return IVU(CGAL::to_interval(q)); }
+IVU ivu(const Q& q) { return rational_interval(q); }
 
 // A linear functional f(q) = n . (q - o) on 3-D points, with an interval copy to filter signs.
 struct Halfspace {
@@ -58,9 +59,9 @@ struct Halfspace {
       od[m] = o[m].get_d();
     }
   }
-  void flip() {
+  void flip() {  // negation is exact, for the rationals and for their bounds
     n = {-n[0], -n[1], -n[2]};
-    set_intervals();
+    for (int m = 0; m < 3; ++m) niu[m] = -niu[m], nd[m] = -nd[m];
   }
   Q eval(const Q3& q) const { return dot3(n, sub3(q, o)); }
   // f(q) on a double point, as an interval that certainly holds the exact value; only inside a
