@@ -47,6 +47,9 @@ struct ExactBox {
   }
 };
 
+// Receivers per block of the query's passes (ExactReference::query): the carried cover's reach.
+constexpr std::size_t kCarryBlock = 16;
+
 // Counts of one query's work (ExactStats), shared by its receivers across threads.
 struct WorkCounters {
   std::atomic<std::size_t> passes{0}, candidates{0}, shadows{0}, arrangements{0}, curves{0}, edges{0};
@@ -147,7 +150,23 @@ struct ExactReference::Impl {
   // arithmetic on lazy numbers built from the double inputs, no epsilon). Each scene vertex is
   // projected once per (receiver, viewpoint); a cut of an occluder edge by the receiver plane is
   // built once for both triangles sharing that edge, so that their common shadow edge cancels.
-  ShadowSet shadows(const Receiver& r, const Vec3& vd, const std::vector<std::size_t>* only = nullptr) const {
+  // Whether the occluders `few` hide the whole receiver r from v, exactly (cover_check.h); nullopt
+  // when the check gives up. Counted as a pass over those candidates.
+  std::optional<bool> hidden_by(const Receiver& r, const Vec3& v, const std::vector<std::size_t>& few) const {
+    if (r.work) {
+      ++r.work->passes;
+      r.work->candidates += few.size();
+    }
+    CoverCheck check(r.frame, r.ring, r.ring_points, v);
+    for (std::size_t o : few)
+      if (o != r.t && !check.subtract(scene.triangles[o])) return std::nullopt;
+    return check.empty();
+  }
+
+  // `carry`: occluders that hid a neighbouring receiver from v (the previous one of a block), tried
+  // first; replaced by the few that hide this one when the guide finds them.
+  ShadowSet shadows(const Receiver& r, const Vec3& vd, const std::vector<std::size_t>* only = nullptr,
+                    std::vector<std::size_t>* carry = nullptr) const {
     ShadowSet out;
     const Q3 v = q3(vd);
     const IK::Point_3 vk(vd[0], vd[1], vd[2]);
@@ -183,6 +202,14 @@ struct ExactReference::Impl {
       all_planes.push_back(&base);
       for (const auto& h : planes) all_planes.push_back(&h);
     }
+    if (carry && !carry->empty() && r.filters) {
+      if (hidden_by(r, vd, *carry) == std::optional<bool>(true)) {
+        out.any = true;
+        out.hides_all = true;
+        return out;
+      }
+      carry->clear();  // not this one: the next receiver waits for a new cover
+    }
     std::vector<std::size_t> cands;
     if (only) {
       cands = *only;
@@ -205,22 +232,23 @@ struct ExactReference::Impl {
     if (!only && r.filters && cands.size() >= kGuideMinCandidates) {
       if (const std::optional<std::vector<std::size_t>> few = cover_guess(r.guide, vd, scene.triangles, cands)) {
         // First without constructing a point (cover_check.h): decided unless the pieces multiply.
-        CoverCheck check(r.frame, r.ring, r.ring_points, vd);
-        bool decided = true;
-        for (std::size_t o : *few)
-          if (o != r.t && !(decided = check.subtract(scene.triangles[o]))) break;
-        if (decided && check.empty()) {
+        const std::optional<bool> hidden = hidden_by(r, vd, *few);
+        if (hidden == std::optional<bool>(true)) {
+          if (carry) *carry = *few;
           out.any = true;
           out.hides_all = true;
           return out;
         }
-        if (!decided) {  // the pieces multiplied: the few's exact shadows, arranged
+        if (!hidden) {  // the pieces multiplied: the few's exact shadows, arranged
           ShadowSet s = shadows(r, vd, &*few);
           if (!s.hides_all && !split_receiver(r, {&s}, Q3{}, Q3{}, false, nullptr, nullptr)) {
             s.hides_all = true;
             s.net.clear();
           }
-          if (s.hides_all) return s;
+          if (s.hides_all) {
+            if (carry) *carry = *few;
+            return s;
+          }
         }
         // Decided and something is left: the few do not hide the receiver; every candidate is
         // projected below.
@@ -752,8 +780,16 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
     std::vector<ShadowSet> sy(nr);
     std::vector<Domain> dy(nr), dh(opt.hidden ? nr : 0);
     std::vector<VisibleRegion> vr(ancestors.empty() || !opt.ancestors ? 0 : nr);  // D(y, x) on each, for the ancestors
-    tbb::parallel_for(std::size_t(0), nr, [&](std::size_t i) {
-      sy[i] = impl_->shadows(rs[i], y);
+    // Receivers in fixed blocks of consecutive scene order (neighbours, mostly), each block in
+    // turn: what hid one is tried first on the next. The blocks do not depend on the thread count.
+    auto blocks = [nr](auto&& body) {
+      tbb::parallel_for(std::size_t(0), (nr + kCarryBlock - 1) / kCarryBlock, [&](std::size_t b) {
+        std::vector<std::size_t> carry;
+        for (std::size_t i = b * kCarryBlock; i < std::min(nr, (b + 1) * kCarryBlock); ++i) body(i, carry);
+      });
+    };
+    blocks([&](std::size_t i, std::vector<std::size_t>& carry) {
+      sy[i] = impl_->shadows(rs[i], y, nullptr, &carry);
       impl_->split_receiver(rs[i], {&sy[i]}, x, invh, opt.keep_pieces, &dy[i], opt.hidden ? &dh[i] : nullptr, nullptr,
                             vr.empty() ? nullptr : &vr[i]);
     });
@@ -776,9 +812,9 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
         // V(y, x, a) on each receiver: what neither y's nor a's shadows cover.
         std::vector<Domain> da(nr);
         std::vector<char> shadowed(nr, 0);
-        tbb::parallel_for(std::size_t(0), nr, [&](std::size_t i) {
+        blocks([&](std::size_t i, std::vector<std::size_t>& carry) {
           if (sy[i].hides_all || dy[i].area.is_zero()) return;  // y sees nothing of it
-          const ShadowSet sa = impl_->shadows(rs[i], a);
+          const ShadowSet sa = impl_->shadows(rs[i], a, nullptr, &carry);
           shadowed[i] = sa.any;
           if (sa.hides_all) return;
           if (sa.no_edges()) da[i] = dy[i];  // a sees all of it: V(y, x, a) is D(y, x) there
