@@ -35,7 +35,9 @@ struct PhotonVisibility {
 struct ExactStats {
   std::size_t receivers = 0;     ///< scene triangles whose part in B(x) has area
   /// (receiver, viewpoint) shadow computations: each traversal of the tree, and each exact check
-  /// of the few candidates that the double guide proposes (cover_guess.h)
+  /// of a few candidates (those the double guide proposes, cover_guess.h, or those that hid the
+  /// previous receiver of a block), by the cover check (cover_check.h) or by their shadows'
+  /// arrangement when it gives up
   std::size_t passes = 0;
   std::size_t candidates = 0;    ///< occluder candidates of those passes
   std::size_t shadows = 0;       ///< shadows kept (meeting the receiver's cover, not hiding it whole)
