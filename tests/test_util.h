@@ -2,6 +2,7 @@
 #pragma once
 #include <gmpxx.h>
 
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,34 @@ inline SqrtSum rational(const mpq_class& q) {
   s.add(q, 1);
   return s;
 }
+
+/// A scene built triangle by triangle, with its triangles as text (to print on failure, CAPTURE).
+struct SceneText {
+  Scene scene;
+  std::ostringstream text;
+  SceneText() { text.precision(17); }
+  void add(const Vec3& a, const Vec3& b, const Vec3& c) {
+    scene.triangles.push_back({a, b, c});
+    text << "[" << a[0] << "," << a[1] << "," << a[2] << "; " << b[0] << "," << b[1] << "," << b[2] << "; " << c[0]
+         << "," << c[1] << "," << c[2] << "] ";
+  }
+  /// The floor z = 0 as a 4 x 4 grid of quads of side `side` centred at the origin (shared edges
+  /// everywhere), each quad split along the diagonal that g() % 2 picks.
+  template <class Rng>
+  void floor_grid(Rng& g, double side) {
+    for (int i = -2; i < 2; ++i)
+      for (int j = -2; j < 2; ++j) {
+        const double x0 = side * i, y0 = side * j, x1 = x0 + side, y1 = y0 + side;
+        if (g() % 2) {
+          add({x0, y0, 0}, {x1, y0, 0}, {x1, y1, 0});
+          add({x0, y0, 0}, {x1, y1, 0}, {x0, y1, 0});
+        } else {
+          add({x0, y0, 0}, {x1, y0, 0}, {x0, y1, 0});
+          add({x1, y0, 0}, {x1, y1, 0}, {x0, y1, 0});
+        }
+      }
+  }
+};
 
 /// A scene of the given triangles.
 inline Scene soup(std::vector<Triangle> t) {

@@ -36,6 +36,21 @@ Scene fan_scene(bool drop_one) {
   return s;
 }
 
+// The fan's query: the box B(x) around the floor square, the observer above the fan.
+const Vec3 kFanX{0, 0, 0}, kFanY{0, 0, 4};
+KernelBox fan_box() {
+  KernelBox k;
+  k.h = {0.75, 0.75, 0.75};
+  return k;
+}
+
+// The same query on the plain exact path (no guide, no cover check).
+ExactQueryResult plain_query(const ExactReference& ref, const KernelBox& k, const Vec3& x, const Vec3& y) {
+  ExactOptions plain;
+  plain.filters = false;
+  return ref.query(k, x, y, {}, {}, plain);
+}
+
 void same(const SqrtSum& checked, const SqrtSum& plain) {
   CHECK(checked.to_decimal(30) == plain.to_decimal(30));
   CHECK(checked == plain);
@@ -46,9 +61,8 @@ void same(const SqrtSum& checked, const SqrtSum& plain) {
 TEST_CASE("a fan of occluders hides the floor square: decided without an arrangement", "[reference][cover]") {
   const Scene s = fan_scene(false);
   ExactReference ref(s);
-  KernelBox k;
-  k.h = {0.75, 0.75, 0.75};
-  const Vec3 x{0, 0, 0}, y{0, 0, 4};
+  const KernelBox k = fan_box();
+  const Vec3 &x = kFanX, &y = kFanY;
   const ExactQueryResult r = ref.query(k, x, y, {}, {});
   REQUIRE(r.observer);
   CHECK(r.full.factor == test::rational(test::rect_factor_z(x, k.h, -0.5, 0.5, -0.5, 0.5, 0)));
@@ -58,9 +72,7 @@ TEST_CASE("a fan of occluders hides the floor square: decided without an arrange
   // the cover check alone: no arrangement is built.
   CHECK(r.stats.receivers == 2);
   CHECK(r.stats.arrangements == 0);
-  ExactOptions plain;
-  plain.filters = false;
-  const ExactQueryResult p = ref.query(k, x, y, {}, {}, plain);
+  const ExactQueryResult p = plain_query(ref, k, x, y);
   CHECK(p.stats.arrangements > 0);
   same(r.observer->factor, p.observer->factor);
 }
@@ -68,19 +80,15 @@ TEST_CASE("a fan of occluders hides the floor square: decided without an arrange
 TEST_CASE("the fan with one wedge missing: the floor sees exactly that wedge's shadow", "[reference][cover]") {
   const Scene s = fan_scene(true);
   ExactReference ref(s);
-  KernelBox k;
-  k.h = {0.75, 0.75, 0.75};
-  const Vec3 x{0, 0, 0}, y{0, 0, 4};
+  const KernelBox k = fan_box();
+  const Vec3 &x = kFanX, &y = kFanY;
   const ExactQueryResult r = ref.query(k, x, y, {}, {});
   REQUIRE(r.observer);
   // The visible part is the triangle 0 <= y <= x <= 1/2: half of the square [0, 1/2]^2, and the
   // kernel is symmetric in x and y.
   CHECK(r.observer->factor == test::rational(test::rect_factor_z(x, k.h, 0, 0.5, 0, 0.5, 0) / 2));
   CHECK(r.observer->area == test::rational(mpq_class(1, 8)));
-  ExactOptions plain;
-  plain.filters = false;
-  const ExactQueryResult p = ref.query(k, x, y, {}, {}, plain);
-  same(r.observer->factor, p.observer->factor);
+  same(r.observer->factor, plain_query(ref, k, x, y).observer->factor);
 }
 
 TEST_CASE("random occluder patches over a floor: the checked engine equals the plain exact path", "[reference][cover]") {
@@ -88,26 +96,10 @@ TEST_CASE("random occluder patches over a floor: the checked engine equals the p
   for (std::uint64_t seed = 0; seed < 40; ++seed) {
     std::mt19937_64 g(seed);
     auto pick = [&](int lo, int hi) { return lo + int(g() % std::uint64_t(hi - lo + 1)); };
-    Scene s;
-    std::ostringstream os;
-    os.precision(17);
-    auto add = [&](Vec3 a, Vec3 b, Vec3 c) {
-      s.triangles.push_back({a, b, c});
-      os << "[" << a[0] << "," << a[1] << "," << a[2] << "; " << b[0] << "," << b[1] << "," << b[2] << "; " << c[0]
-         << "," << c[1] << "," << c[2] << "] ";
-    };
-    // The floor: a 4 x 4 grid of quads of side 1/4 around the origin, both diagonals at random.
-    for (int i = -2; i < 2; ++i)
-      for (int j = -2; j < 2; ++j) {
-        const double x0 = 0.25 * i, y0 = 0.25 * j, x1 = x0 + 0.25, y1 = y0 + 0.25;
-        if (g() % 2) {
-          add({x0, y0, 0}, {x1, y0, 0}, {x1, y1, 0});
-          add({x0, y0, 0}, {x1, y1, 0}, {x0, y1, 0});
-        } else {
-          add({x0, y0, 0}, {x1, y0, 0}, {x0, y1, 0});
-          add({x1, y0, 0}, {x1, y1, 0}, {x0, y1, 0});
-        }
-      }
+    test::SceneText st;
+    std::ostringstream& os = st.text;
+    auto add = [&](Vec3 a, Vec3 b, Vec3 c) { st.add(a, b, c); };
+    st.floor_grid(g, 0.25);  // the floor: quads of side 1/4 around the origin
     // One or two roofs: an n x n grid of quads with heights on a grid (folds; some vertices
     // below the floor, so that triangles cross the receivers' plane), a few quads left out.
     const int roofs = pick(1, 2);
@@ -135,6 +127,7 @@ TEST_CASE("random occluder patches over a floor: the checked engine equals the p
     os << " x " << x[0] << "," << x[1] << " y " << y[0] << "," << y[1] << "," << y[2] << " a " << anc[0][0] << ","
        << anc[0][1] << "," << anc[0][2];
     CAPTURE(seed, os.str());
+    const Scene& s = st.scene;
     ExactReference ref(s);
     ExactOptions plain;
     plain.filters = false;
@@ -160,14 +153,9 @@ TEST_CASE("the cover check alone says hidden exactly when the plain exact path s
     std::mt19937_64 g(seed + 1000);
     auto pick = [&](int lo, int hi) { return lo + int(g() % std::uint64_t(hi - lo + 1)); };
     auto grid = [&](int lo, int hi) { return 0.125 * pick(lo, hi); };
-    Scene s;
-    std::ostringstream os;
-    os.precision(17);
-    auto add = [&](Vec3 a, Vec3 b, Vec3 c) {
-      s.triangles.push_back({a, b, c});
-      os << "[" << a[0] << "," << a[1] << "," << a[2] << "; " << b[0] << "," << b[1] << "," << b[2] << "; " << c[0]
-         << "," << c[1] << "," << c[2] << "] ";
-    };
+    test::SceneText st;
+    std::ostringstream& os = st.text;
+    auto add = [&](Vec3 a, Vec3 b, Vec3 c) { st.add(a, b, c); };
     // The receiver: triangle 0, in z = 0, on grid points.
     Vec3 r0, r1, r2;
     do {
@@ -200,6 +188,7 @@ TEST_CASE("the cover check alone says hidden exactly when the plain exact path s
     os << " v " << v[0] << "," << v[1] << "," << v[2];
     CAPTURE(seed, os.str());
     // The truth: the plain exact path's visible area of triangle 0 (the box holds all of it).
+    const Scene& s = st.scene;
     ExactReference ref(s);
     KernelBox k;
     k.h = {1, 1, 0.5};

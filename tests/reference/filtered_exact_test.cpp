@@ -29,25 +29,10 @@ RandomScene random_scene(std::uint64_t seed) {
   std::mt19937_64 g(seed);
   auto grid = [&](int lo, int hi, double step) { return step * double(lo + int(g() % std::uint64_t(hi - lo + 1))); };
   RandomScene r;
-  std::ostringstream os;
-  os.precision(17);
-  auto add = [&](Vec3 a, Vec3 b, Vec3 c) {
-    r.scene.triangles.push_back({a, b, c});
-    os << "[" << a[0] << "," << a[1] << "," << a[2] << "; " << b[0] << "," << b[1] << "," << b[2] << "; " << c[0]
-       << "," << c[1] << "," << c[2] << "] ";
-  };
-  // Floor z = 0: a 4 x 4 grid of quads (shared edges everywhere), side 1/2, centred at 0.
-  for (int i = -2; i < 2; ++i)
-    for (int j = -2; j < 2; ++j) {
-      const double x0 = 0.5 * i, y0 = 0.5 * j, x1 = x0 + 0.5, y1 = y0 + 0.5;
-      if (g() % 2) {
-        add({x0, y0, 0}, {x1, y0, 0}, {x1, y1, 0});
-        add({x0, y0, 0}, {x1, y1, 0}, {x0, y1, 0});
-      } else {
-        add({x0, y0, 0}, {x1, y0, 0}, {x0, y1, 0});
-        add({x1, y0, 0}, {x1, y1, 0}, {x0, y1, 0});
-      }
-    }
+  test::SceneText st;
+  std::ostringstream& os = st.text;
+  auto add = [&](Vec3 a, Vec3 b, Vec3 c) { st.add(a, b, c); };
+  st.floor_grid(g, 0.5);  // floor z = 0: shared edges everywhere, side 1/2
   const int n = 2 + int(g() % 5);
   for (int m = 0; m < n; ++m) {
     const int kind = int(g() % 5);
@@ -77,6 +62,7 @@ RandomScene random_scene(std::uint64_t seed) {
   for (int a = 0; a < 2; ++a) r.ancestors.push_back({grid(-8, 8, 0.25), grid(-8, 8, 0.25), grid(0, 8, 0.25)});
   os << " h " << h << " x " << r.x[0] << "," << r.x[1] << "," << r.x[2] << " y " << r.y[0] << "," << r.y[1] << ","
      << r.y[2] << " a " << r.ancestors[0][2] << "," << r.ancestors[1][2];
+  r.scene = st.scene;
   r.text = os.str();
   return r;
 }
