@@ -146,10 +146,6 @@ struct ExactReference::Impl {
     }
   }
 
-  // What viewpoint v casts on receiver r (exact; every predicate is CGAL's filtered exact
-  // arithmetic on lazy numbers built from the double inputs, no epsilon). Each scene vertex is
-  // projected once per (receiver, viewpoint); a cut of an occluder edge by the receiver plane is
-  // built once for both triangles sharing that edge, so that their common shadow edge cancels.
   // Whether the occluders `few` hide the whole receiver r from v, exactly (cover_check.h); nullopt
   // when the check gives up. Counted as a pass over those candidates.
   std::optional<bool> hidden_by(const Receiver& r, const Vec3& v, const std::vector<std::size_t>& few) const {
@@ -163,6 +159,10 @@ struct ExactReference::Impl {
     return check.empty();
   }
 
+  // What viewpoint v casts on receiver r (exact; every predicate is CGAL's filtered exact
+  // arithmetic on lazy numbers built from the double inputs, no epsilon). Each scene vertex is
+  // projected once per (receiver, viewpoint); a cut of an occluder edge by the receiver plane is
+  // built once for both triangles sharing that edge, so that their common shadow edge cancels.
   // `carry`: occluders that hid a neighbouring receiver from v (the previous one of a block), tried
   // first; replaced by the few that hide this one when the guide finds them.
   ShadowSet shadows(const Receiver& r, const Vec3& vd, const std::vector<std::size_t>* only = nullptr,
@@ -178,6 +178,14 @@ struct ExactReference::Impl {
       return out;
     }
     const int sside = sgn(sv);
+    if (carry && !carry->empty() && r.filters) {
+      if (hidden_by(r, vd, *carry) == std::optional<bool>(true)) {
+        out.any = true;
+        out.hides_all = true;
+        return out;
+      }
+      carry->clear();  // not this one: the next receiver waits for a new cover
+    }
     // Pyramid conv(v, cover): the receiver plane (v's side) and one plane through v per edge.
     std::vector<Halfspace> planes;
     const std::size_t n = r.cover3.size();
@@ -201,14 +209,6 @@ struct ExactReference::Impl {
     if (r.filters) {
       all_planes.push_back(&base);
       for (const auto& h : planes) all_planes.push_back(&h);
-    }
-    if (carry && !carry->empty() && r.filters) {
-      if (hidden_by(r, vd, *carry) == std::optional<bool>(true)) {
-        out.any = true;
-        out.hides_all = true;
-        return out;
-      }
-      carry->clear();  // not this one: the next receiver waits for a new cover
     }
     std::vector<std::size_t> cands;
     if (only) {
