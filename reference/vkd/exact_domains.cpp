@@ -2,7 +2,8 @@
 // viewpoints, the gathering of domains). Every predicate is decided exactly: on exact rationals
 // (mpq_class), by CGAL's filtered exact predicates on the double inputs, or on lazy exact points
 // (Epeck); vkd's own floating-point filters (exact_rational.h, candidate_traversal.h, the
-// interval prefilter in shadows()) only skip work that they prove unnecessary, and the kernel
+// interval prefilter in shadows(), the interval stage of cover_check.cpp, whose signs fall back
+// to rationals) only skip work that they prove unnecessary, and the kernel
 // integrals' MPFR enclosures (exact_piece.h) are made exact wherever they do not decide a
 // rounding. No epsilon appears. Exactness ends only when a SqrtSum is rounded for output (see
 // exact_number.h) and when piece vertices are rounded to double for display.
