@@ -612,8 +612,9 @@ struct ExactReference::Impl {
       const bool whole = inside(td[0]) && inside(td[1]) && inside(td[2]);
       QRing ring = whole ? tri_ring : simplify_ring(r.frame.clip_to_box(tri_ring, lo, hi));
       if (ring.empty() || (!whole && ring_area2(ring) == 0)) continue;
+      // (!whole: some vertex lies outside the box, so the clipped ring is not the triangle's.)
       QRing cover;
-      if (ring == tri_ring) {
+      if (whole) {
         cover = tri_ring;
       } else {
         Q a0 = std::max(lo[r.frame.i], std::min({tri_ring[0][0], tri_ring[1][0], tri_ring[2][0]}));
@@ -623,8 +624,10 @@ struct ExactReference::Impl {
         cover = {{a0, b0}, {a1, b0}, {a1, b1}, {a0, b1}};
       }
       r.cover = cover;
+      const bool swapped = r.frame.N[r.frame.k] < 0;  // ccw_ring's order: 0, 2, 1
       if (whole) {  // the lifts of the triangle's own ring are its vertices, in ring order
-        r.cover3 = {tr[0], r.frame.N[r.frame.k] < 0 ? tr[2] : tr[1], r.frame.N[r.frame.k] < 0 ? tr[1] : tr[2]};
+        r.cover3 = {tr[0], swapped ? tr[2] : tr[1], swapped ? tr[1] : tr[2]};
+        r.ring_points = {td[0], swapped ? td[2] : td[1], swapped ? td[1] : td[2]};
       } else {
         for (const auto& p : cover) r.cover3.push_back(r.frame.lift(p));
       }
@@ -633,8 +636,6 @@ struct ExactReference::Impl {
         for (int m = 0; m < 3; ++m) r.cover_centroid[m] += P[m];
       for (int m = 0; m < 3; ++m) r.cover_centroid[m] /= Q(long(cover.size()));
       r.ring = ring;
-      if (ring == tri_ring)
-        for (const Q3& q : r.cover3) r.ring_points.push_back({q[0].get_d(), q[1].get_d(), q[2].get_d()});  // doubles: exact
       if (whole) r.ring3 = r.cover3;
       else
         for (const auto& p : ring) r.ring3.push_back(r.frame.lift(p));
