@@ -412,7 +412,12 @@ struct ExactReference::Impl {
           }
         }
       } else {
-        // Crosses v's level: clip by the pyramid in 3-D (exact rationals), then project.
+        // Crosses v's level: clip by the pyramid in 3-D (exact rationals), then project. In
+        // intervals first: most of these occluders pass by the pyramid, the clip leaves nothing.
+        if (r.filters) {
+          CGAL::Protect_FPU_rounding<true> upward;
+          if (clip3_certainly_empty(od, all_planes)) continue;  // all_planes: base, then the sides, as below
+        }
         QTri ot = qtri(o);
         std::vector<Q3> p3 = {ot[0], ot[1], ot[2]};
         p3 = clip3(p3, base);

@@ -128,6 +128,44 @@ std::vector<Q3> clip3(const std::vector<Q3>& poly, const Halfspace& h) {
   return clean;
 }
 
+// Whether clipping the triangle `tri` by f >= 0 for every f of `hs` in turn (clip3) certainly
+// leaves fewer than three vertices, decided in interval arithmetic (a filter: false says nothing).
+// Each step mirrors clip3's: while every vertex's sign is certain (strictly positive, strictly
+// negative), the interval vertices hold clip3's exact vertices one to one, and clip3's result has
+// at most as many (it only drops repeats); any uncertain sign ends the filter. Only inside a
+// CGAL::Protect_FPU_rounding<true> scope.
+bool clip3_certainly_empty(const Triangle& tri, const std::vector<const Halfspace*>& hs) {
+  std::vector<IVU3> poly, next;
+  poly.reserve(8);
+  next.reserve(8);
+  for (const Vec3& p : tri) poly.push_back({IVU(p[0]), IVU(p[1]), IVU(p[2])});
+  std::vector<IVU> f;
+  for (const Halfspace* h : hs) {
+    const std::size_t n = poly.size();
+    f.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const IVU3& p = poly[i];
+      f[i] = h->niu[0] * (p[0] - h->oiu[0]) + h->niu[1] * (p[1] - h->oiu[1]) + h->niu[2] * (p[2] - h->oiu[2]);
+      if (!(f[i].inf() > 0 || f[i].sup() < 0)) return false;  // uncertain (or zero): clip3 decides
+    }
+    next.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t j = (i + 1) % n;
+      const bool in_i = f[i].inf() > 0, in_j = f[j].inf() > 0;
+      if (in_i) next.push_back(poly[i]);
+      if (in_i != in_j) {
+        const IVU t = f[i] / (f[i] - f[j]);  // the denominator is certainly nonzero: f[i], f[j] have opposite signs
+        IVU3 p;
+        for (int m = 0; m < 3; ++m) p[m] = poly[i][m] + t * (poly[j][m] - poly[i][m]);
+        next.push_back(p);
+      }
+    }
+    poly.swap(next);
+    if (poly.size() < 3) return true;
+  }
+  return false;
+}
+
 // Removes repeated and collinear vertices; returns a ring with >= 3 vertices or an empty one.
 // `collinear(a, b, c)` is the exact test; the ring's points are compared exactly (==).
 template <class P, class Collinear>
