@@ -320,7 +320,9 @@ struct ExactReference::Impl {
       CGAL::Orientation os[3];
       for (int k = 0; k < 3; ++k) os[k] = CGAL::orientation(RT[0], RT[1], RT[2], OT[k]);
       if (os[0] == CGAL::COPLANAR && os[1] == CGAL::COPLANAR && os[2] == CGAL::COPLANAR) continue;  // coplanar with the receiver
-      if (os[0] == -vside && os[1] == -vside && os[2] == -vside) continue;  // entirely behind the receiver plane
+      // No vertex strictly on v's side: the occluder lies in the closed half-space behind the
+      // plane, and its part in front is empty (at most an edge or a vertex on the plane).
+      if (os[0] != vside && os[1] != vside && os[2] != vside) continue;
       // Does the occluder stay strictly below v's level (0 <= s(q) < s(v) on v's side)? Then
       // its part in front of the receiver plane projects from v as a whole, with no clipping by
       // the pyramid: the arrangement restricts shadows to the receiver.
