@@ -225,42 +225,7 @@ struct ExactReference::Impl {
       r.work->candidates += cands.size();
     }
     if (cands.empty()) return out;
-    // A guide in double precision (decides nothing): when the candidates' shadows seem to cover
-    // the receiver, the few that seem to do it are tried first, by the exact cover check (no
-    // point constructed) or, if that gives up, by their exact shadows' arrangement. If they leave
-    // no part of the receiver visible, no part is visible from v at all (the visible part only
-    // shrinks as shadows are added), and the other candidates are never projected.
-    if (!only && r.filters && cands.size() >= kGuideMinCandidates) {
-      if (const std::optional<std::vector<std::size_t>> few = cover_guess(r.guide, vd, scene.triangles, cands)) {
-        // First without constructing a point (cover_check.h): decided unless the pieces multiply.
-        const std::optional<bool> hidden = hidden_by(r, vd, *few);
-        if (hidden == std::optional<bool>(true)) {
-          if (carry) *carry = *few;
-          out.any = true;
-          out.hides_all = true;
-          return out;
-        }
-        if (!hidden) {  // the pieces multiplied: the few's exact shadows, arranged
-          ShadowSet s = shadows(r, vd, &*few);
-          if (!s.hides_all && !split_receiver(r, {&s}, Q3{}, Q3{}, false, nullptr, nullptr)) {
-            s.hides_all = true;
-            s.net.clear();
-          }
-          if (s.hides_all) {
-            if (carry) *carry = *few;
-            return s;
-          }
-        }
-        // Decided and something is left: the few do not hide the receiver; every candidate is
-        // projected below.
-      }
-    }
-
-    // Projected vertices are lazy exact numbers (CGAL Epeck): an interval now, the exact rational
-    // only if a predicate's filter fails or the point ends on a piece that is integrated.
     const int fi = r.frame.i, fj = r.frame.j;
-    std::vector<EP2> cover;
-    for (const auto& p : r.cover) cover.push_back(ep2(p));
     // The candidates' interval filters run unprotected (IVU) under upward-rounding scopes that
     // hold no CGAL predicate and no plain double arithmetic (exact_rational.h).
     const std::vector<std::array<IVU, 2>>& cover_iv = r.cover_iv;
@@ -270,27 +235,15 @@ struct ExactReference::Impl {
       CGAL::Protect_FPU_rounding<true> upward;
       svi = Ni[0] * (IVU(vd[0]) - Ai[0]) + Ni[1] * (IVU(vd[1]) - Ai[1]) + Ni[2] * (IVU(vd[2]) - Ai[2]);
     }
-    std::vector<EP2> ring;
-    for (const auto& p : r.ring) ring.push_back(ep2(p));
-
-    std::map<Vec3, int> vertex_id;                   // scene vertex -> its projection
-    std::map<std::pair<Vec3, Vec3>, int> cut_id;     // scene edge (its ends, sorted) -> its cut by the plane
-    const std::array<EFT, 3> Ne{EFT(r.frame.N[0]), EFT(r.frame.N[1]), EFT(r.frame.N[2])};
-    const std::array<EFT, 3> Ae{EFT(r.frame.A[0]), EFT(r.frame.A[1]), EFT(r.frame.A[2])};
-    std::map<Vec3, EFT> side_of;  // s(q) = N . (q - A), lazily exact
-    auto side_cached = [&](const Vec3& q) -> const EFT& {
-      auto it = side_of.find(q);
-      if (it == side_of.end())
-        it = side_of.emplace(q, Ne[0] * (EFT(q[0]) - Ae[0]) + Ne[1] * (EFT(q[1]) - Ae[1]) + Ne[2] * (EFT(q[2]) - Ae[2])).first;
-      return it->second;
+    // Every candidate through the certified filters and the exact orientations first; the
+    // survivors (their shadows may meet the cover with area) go to the guide and to the exact
+    // projection below.
+    struct Live {
+      std::size_t o;
+      CGAL::Orientation os[3];
+      bool certain_below;
     };
-    const EFT sve = side_cached(vd);
-    // The point of the segment (a, b) in the plane s = 0, given s(a) != s(b): (b s(a) - a s(b)) / (s(a) - s(b)).
-    auto on_plane = [&](const Vec3& a, const EFT& sa, const Vec3& b, const EFT& sb) {
-      const EFT den = sa - sb;
-      return EP2((EFT(b[fi]) * sa - EFT(a[fi]) * sb) / den, (EFT(b[fj]) * sa - EFT(a[fj]) * sb) / den);
-    };
-
+    std::vector<Live> live;
     for (std::size_t o : cands) {
       if (o == r.t) continue;
       // Cheap certified rejections first (interval filter; anything undecided goes on to the
@@ -376,6 +329,81 @@ struct ExactReference::Impl {
           }
         }
       }
+      // Not certainly below v's level: the pyramid clip in intervals; most of these occluders pass
+      // by the pyramid, the clip leaves nothing (the exact clip below would leave nothing too, and
+      // an occluder that is in fact below would project to a shadow without area on the cover).
+      if (r.filters && !certain_below) {
+        CGAL::Protect_FPU_rounding<true> upward;
+        if (clip3_certainly_empty(od, all_planes)) continue;  // all_planes: base, then the sides, as clip3 below
+      }
+      live.push_back({o, {os[0], os[1], os[2]}, certain_below});
+    }
+    // A guide in double precision (decides nothing), on the survivors (a candidate the filters
+    // dropped casts no shadow with area on the cover; one survivor alone is settled by the exact
+    // loop's single-shadow test): when their shadows seem to cover the receiver, the few that seem
+    // to do it are tried first, by the exact cover check (no
+    // point constructed) or, if that gives up, by their exact shadows' arrangement. If they leave
+    // no part of the receiver visible, no part is visible from v at all (the visible part only
+    // shrinks as shadows are added), and the other candidates are never projected.
+    if (!only && r.filters && cands.size() >= kGuideMinCandidates && live.size() >= 2) {
+      std::vector<std::size_t> live_ids;
+      for (const Live& c : live) live_ids.push_back(c.o);
+      if (const std::optional<std::vector<std::size_t>> few = cover_guess(r.guide, vd, scene.triangles, live_ids)) {
+        // First without constructing a point (cover_check.h): decided unless the pieces multiply.
+        const std::optional<bool> hidden = hidden_by(r, vd, *few);
+        if (hidden == std::optional<bool>(true)) {
+          if (carry) *carry = *few;
+          out.any = true;
+          out.hides_all = true;
+          return out;
+        }
+        if (!hidden) {  // the pieces multiplied: the few's exact shadows, arranged
+          ShadowSet s = shadows(r, vd, &*few);
+          if (!s.hides_all && !split_receiver(r, {&s}, Q3{}, Q3{}, false, nullptr, nullptr)) {
+            s.hides_all = true;
+            s.net.clear();
+          }
+          if (s.hides_all) {
+            if (carry) *carry = *few;
+            return s;
+          }
+        }
+        // Decided and something is left: the few do not hide the receiver; every candidate is
+        // projected below.
+      }
+    }
+
+    if (live.empty()) return out;
+    // Projected vertices are lazy exact numbers (CGAL Epeck): an interval now, the exact rational
+    // only if a predicate's filter fails or the point ends on a piece that is integrated.
+    std::vector<EP2> cover;
+    for (const auto& p : r.cover) cover.push_back(ep2(p));
+    std::vector<EP2> ring;
+    for (const auto& p : r.ring) ring.push_back(ep2(p));
+
+    std::map<Vec3, int> vertex_id;                   // scene vertex -> its projection
+    std::map<std::pair<Vec3, Vec3>, int> cut_id;     // scene edge (its ends, sorted) -> its cut by the plane
+    const std::array<EFT, 3> Ne{EFT(r.frame.N[0]), EFT(r.frame.N[1]), EFT(r.frame.N[2])};
+    const std::array<EFT, 3> Ae{EFT(r.frame.A[0]), EFT(r.frame.A[1]), EFT(r.frame.A[2])};
+    std::map<Vec3, EFT> side_of;  // s(q) = N . (q - A), lazily exact
+    auto side_cached = [&](const Vec3& q) -> const EFT& {
+      auto it = side_of.find(q);
+      if (it == side_of.end())
+        it = side_of.emplace(q, Ne[0] * (EFT(q[0]) - Ae[0]) + Ne[1] * (EFT(q[1]) - Ae[1]) + Ne[2] * (EFT(q[2]) - Ae[2])).first;
+      return it->second;
+    };
+    const EFT sve = side_cached(vd);
+    // The point of the segment (a, b) in the plane s = 0, given s(a) != s(b): (b s(a) - a s(b)) / (s(a) - s(b)).
+    auto on_plane = [&](const Vec3& a, const EFT& sa, const Vec3& b, const EFT& sb) {
+      const EFT den = sa - sb;
+      return EP2((EFT(b[fi]) * sa - EFT(a[fi]) * sb) / den, (EFT(b[fj]) * sa - EFT(a[fj]) * sb) / den);
+    };
+
+    for (const Live& c : live) {
+      const std::size_t o = c.o;
+      const Triangle& od = scene.triangles[o];
+      const CGAL::Orientation* os = c.os;
+      const bool certain_below = c.certain_below;
       bool below = certain_below;
       for (int k = 0; k < 3 && !certain_below && below; ++k)
         if (os[k] == vside) below = CGAL::sign(sve - side_cached(od[k])) == CGAL::Sign(sside);
@@ -414,12 +442,7 @@ struct ExactReference::Impl {
           }
         }
       } else {
-        // Crosses v's level: clip by the pyramid in 3-D (exact rationals), then project. In
-        // intervals first: most of these occluders pass by the pyramid, the clip leaves nothing.
-        if (r.filters) {
-          CGAL::Protect_FPU_rounding<true> upward;
-          if (clip3_certainly_empty(od, all_planes)) continue;  // all_planes: base, then the sides, as below
-        }
+        // Crosses v's level: clip by the pyramid in 3-D (exact rationals), then project.
         QTri ot = qtri(o);
         std::vector<Q3> p3 = {ot[0], ot[1], ot[2]};
         p3 = clip3(p3, base);
