@@ -72,6 +72,9 @@ struct Receiver {
   std::vector<Q3> cover3;
   Q3 cover_centroid;
   std::vector<Vec3> ring_points;  // when the ring is the whole scene triangle: its vertices, in ring order
+  std::vector<Halfspace> base;  // the receiver plane's half-spaces N . (q - A) >= 0 and <= 0
+  std::vector<IVU3> cover3_iv;  // cover3 and its centroid as intervals (the pyramid's planes)
+  IVU3 cover_centroid_iv;
   std::vector<std::array<IVU, 2>> cover_iv;  // the cover, N and A as intervals (the passes' filters)
   IVU3 Ni, Ai;
   GuideReceiver guide;  // the receiver rounded to double, for the guide of each pass (cover_guess.h)
@@ -91,8 +94,12 @@ struct ExactReference::Impl {
   const Scene& scene;
   std::vector<IK::Triangle_3> tris;
   AabbTree tree;
+  Vec3 scene_extent{0, 0, 0};  // max |q_m| over the scene's vertices: bounds every node box of the tree
 
   explicit Impl(const Scene& s) : scene(s) {
+    for (const Triangle& t : s.triangles)
+      for (const Vec3& p : t)
+        for (int m = 0; m < 3; ++m) scene_extent[m] = std::max(scene_extent[m], std::fabs(p[m]));
     tris.reserve(s.triangles.size());
     for (const Triangle& t : s.triangles)
       tris.emplace_back(IK::Point_3(t[0][0], t[0][1], t[0][2]), IK::Point_3(t[1][0], t[1][1], t[1][2]),
@@ -187,15 +194,25 @@ struct ExactReference::Impl {
       }
       carry->clear();  // not this one: the next receiver waits for a new cover
     }
-    // Pyramid conv(v, cover): the receiver plane (v's side) and one plane through v per edge.
+    // Pyramid conv(v, cover): the receiver plane (v's side) and one plane through v per edge,
+    // oriented to hold the cover's centroid (decided in intervals, else exactly).
     std::vector<Halfspace> planes;
     const std::size_t n = r.cover3.size();
     planes.reserve(n);
-    for (std::size_t e = 0; e < n; ++e) {
-      Halfspace& h = planes.emplace_back(cross3(sub3(r.cover3[e], v), sub3(r.cover3[(e + 1) % n], v)), v);
-      if (h.eval(r.cover_centroid) < 0) h.flip();
+    std::vector<int> centroid_side(n, 0);
+    {
+      CGAL::Protect_FPU_rounding<true> upward;
+      for (std::size_t e = 0; e < n; ++e) {
+        const std::size_t f = (e + 1) % n;
+        const Halfspace& h = planes.emplace_back(Halfspace::side(r.cover3[e], r.cover3[f], r.cover3_iv[e], r.cover3_iv[f], vd, scene_extent));
+        const IVU3& c = r.cover_centroid_iv;
+        const IVU g = h.niu[0] * (c[0] - h.oiu[0]) + h.niu[1] * (c[1] - h.oiu[1]) + h.niu[2] * (c[2] - h.oiu[2]);
+        centroid_side[e] = g.inf() > 0 ? 1 : g.sup() < 0 ? -1 : 0;
+      }
     }
-    Halfspace base(sside > 0 ? r.frame.N : Q3{-r.frame.N[0], -r.frame.N[1], -r.frame.N[2]}, r.frame.A);
+    for (std::size_t e = 0; e < n; ++e)
+      if (centroid_side[e] < 0 || (centroid_side[e] == 0 && planes[e].eval(r.cover_centroid) < 0)) planes[e].flip();
+    const Halfspace& base = r.base[sside > 0 ? 0 : 1];
     // Conservative candidates: triangles whose boxes meet the pyramid's bounding box.
     double lo[3], hi[3];
     for (int m = 0; m < 3; ++m) {
@@ -670,6 +687,10 @@ struct ExactReference::Impl {
       else
         for (const auto& p : ring) r.ring3.push_back(r.frame.lift(p));
       for (const auto& p : r.cover) r.cover_iv.push_back({ivu(p[0]), ivu(p[1])});
+      for (const Q3& P : r.cover3) r.cover3_iv.push_back({ivu(P[0]), ivu(P[1]), ivu(P[2])});
+      for (int m = 0; m < 3; ++m) r.cover_centroid_iv[m] = ivu(r.cover_centroid[m]);
+      r.base.emplace_back(r.frame.N, r.frame.A);
+      r.base.emplace_back(Q3{-r.frame.N[0], -r.frame.N[1], -r.frame.N[2]}, r.frame.A);
       for (std::size_t m = 0; m < 3; ++m) r.Ni[m] = ivu(r.frame.N[m]), r.Ai[m] = ivu(r.frame.A[m]);
       GuideReceiver& g = r.guide;
       g.triangle = t;

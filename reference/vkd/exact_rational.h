@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "vkd/cgal_kernel.h"
@@ -46,38 +47,89 @@ using IVU3 = std::array<IVU, 3>;
 IVU ivu(const Q& q) { return rational_interval(q); }
 
 // A linear functional f(q) = n . (q - o) on 3-D points, with an interval copy to filter signs.
+// Either given by its exact n and o, or a side plane of a pyramid, n = (a - v) x (b - v) (or its
+// negation) and o = v for a double v, whose intervals are computed in interval arithmetic at once
+// and whose exact n and o only when a caller asks for them (most passes never do).
 struct Halfspace {
-  Q3 n, o;
   IVU3 niu, oiu;        // n and o as intervals
-  double nd[3], od[3];  // n and o rounded to double (relative error <= 2^-52 each): the box filter
-  Halfspace(const Q3& n_, const Q3& o_) : n(n_), o(o_) { set_intervals(); }
-  void set_intervals() {
+  double nd[3], od[3];  // doubles near n and o: the box filter; od is o rounded (relative error <= 2^-52)
+  double ne[3] = {0, 0, 0};  // |n - nd| <= ne (0 when nd is n rounded: relative error <= 2^-52)
+  double slack = 0;  // >= sum ne_m (2 M_m + |o_m|): upper_bound_on_box's allowance for ne
+  Halfspace(const Q3& n_, const Q3& o_) : n_(n_), o_(o_) {
     for (int m = 0; m < 3; ++m) {
-      niu[m] = ivu(n[m]);
-      oiu[m] = ivu(o[m]);
-      nd[m] = n[m].get_d();
-      od[m] = o[m].get_d();
+      niu[m] = ivu(n_[m]);
+      oiu[m] = ivu(o_[m]);
+      nd[m] = n_[m].get_d();
+      od[m] = o_[m].get_d();
     }
   }
+  // The side plane through v, a and b, from intervals ai, bi that hold a and b; M bounds |q_m| for
+  // every point q that upper_bound_on_box will be asked about (the scene's bounding box). Only
+  // inside a CGAL::Protect_FPU_rounding<true> scope. a and b must outlive the half-space.
+  static Halfspace side(const Q3& a, const Q3& b, const IVU3& ai, const IVU3& bi, const Vec3& v, const Vec3& M) {
+    Halfspace h;
+    h.a_ = &a;
+    h.b_ = &b;
+    h.v_ = v;
+    const IVU3 da{ai[0] - IVU(v[0]), ai[1] - IVU(v[1]), ai[2] - IVU(v[2])};
+    const IVU3 db{bi[0] - IVU(v[0]), bi[1] - IVU(v[1]), bi[2] - IVU(v[2])};
+    h.niu = {da[1] * db[2] - da[2] * db[1], da[2] * db[0] - da[0] * db[2], da[0] * db[1] - da[1] * db[0]};
+    for (int m = 0; m < 3; ++m) {
+      h.oiu[m] = IVU(v[m]);
+      h.od[m] = v[m];
+      h.nd[m] = h.niu[m].inf();
+      const IVU d = h.niu[m] - IVU(h.nd[m]);  // holds n - nd: [0, width], rounded up
+      h.ne[m] = d.sup();
+    }
+    IVU slack(0);
+    for (int m = 0; m < 3; ++m) slack += IVU(h.ne[m]) * (IVU(2) * IVU(M[m]) + IVU(std::fabs(v[m])));
+    h.slack = (slack * IVU(1 + 0x1p-50)).sup();  // the margin covers the final rounding of upper_bound_on_box
+    return h;
+  }
   void flip() {  // negation is exact, for the rationals and for their bounds
-    n = {-n[0], -n[1], -n[2]};
+    neg_ = !neg_;
+    if (n_) n_ = Q3{-(*n_)[0], -(*n_)[1], -(*n_)[2]};
     for (int m = 0; m < 3; ++m) niu[m] = -niu[m], nd[m] = -nd[m];
   }
-  Q eval(const Q3& q) const { return dot3(n, sub3(q, o)); }
+  // The exact n and o (computed on the first call for a side plane).
+  const Q3& n() const {
+    if (!n_) {
+      const Q3 v = o();
+      Q3 c = cross3(sub3(*a_, v), sub3(*b_, v));
+      if (neg_) c = {-c[0], -c[1], -c[2]};
+      n_ = std::move(c);
+    }
+    return *n_;
+  }
+  const Q3& o() const {
+    if (!o_) o_ = Q3{Q(v_[0]), Q(v_[1]), Q(v_[2])};
+    return *o_;
+  }
+  Q eval(const Q3& q) const { return dot3(n(), sub3(q, o())); }
   // f(q) on a double point, as an interval that certainly holds the exact value; only inside a
   // CGAL::Protect_FPU_rounding<true> scope.
   IVU eval_up(const Vec3& q) const {
     return niu[0] * (IVU(q[0]) - oiu[0]) + niu[1] * (IVU(q[1]) - oiu[1]) + niu[2] * (IVU(q[2]) - oiu[2]);
   }
+
+ private:
+  Halfspace() = default;
+  mutable std::optional<Q3> n_, o_;
+  const Q3 *a_ = nullptr, *b_ = nullptr;  // a side plane's inputs
+  Vec3 v_{};
+  bool neg_ = false;
 };
 
 // Upper bound of f over an axis-aligned box (f is linear and separable), certified: plain double
 // arithmetic with an a-priori bound on its error. With u = 2^-53, n~ and o~ the doubles of n and o
-// (|n - n~| <= 2u|n~|, |o - o~| <= 2u|o~|) and c the box corner that maximizes each term, the
-// exact value sum n_m (c_m - o_m) differs from the double evaluation by at most
+// (|n - n~| <= 2u|n~| when ne = 0, |o - o~| <= 2u|o~|) and c the box corner that maximizes each
+// term of n~, the exact value sum n_m (c_m - o_m) differs from the double evaluation by at most
 // 8u sum |n~_m| (|c_m| + |o~_m|) (input rounding 4u, the subtraction, product and three-term sum
-// 4u more, each to first order; 16u is used, and an absolute 1e-300 for underflow). The bound is
-// only ever used to prune (a node certainly outside), never to decide a predicate.
+// 4u more, each to first order; 16u is used, and an absolute 1e-300 for underflow). When n~ is
+// only known to within ne (|n_m - n~_m| <= ne_m; then o = o~ = v), each term's maximum over the
+// box exceeds the one at n~'s corner by at most ne_m max(|lo_m - o_m|, |hi_m - o_m|) <= ne_m
+// (2 M_m + |o_m|) for a box inside [-M, M]: h.slack, rounded up. The bound is only ever used to
+// prune (a node certainly outside), never to decide a predicate.
 double upper_bound_on_box(const Halfspace& h, const CGAL::Bbox_3& b) {
   double sum = 0, mag = 0;
   for (int m = 0; m < 3; ++m) {
@@ -85,9 +137,8 @@ double upper_bound_on_box(const Halfspace& h, const CGAL::Bbox_3& b) {
     sum += h.nd[m] * (c - h.od[m]);
     mag += std::fabs(h.nd[m]) * (std::fabs(c) + std::fabs(h.od[m]));
   }
-  return sum + (16 * 0x1p-53 * mag + 1e-300);
+  return sum + (16 * 0x1p-53 * mag + h.slack + 1e-300);
 }
-
 
 // Clips a convex 3-D polygon by f >= 0 (Sutherland-Hodgman, exact). An interval filter first
 // settles the common cases where every vertex is certainly inside or certainly outside.
