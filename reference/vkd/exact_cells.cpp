@@ -105,8 +105,8 @@ void split_piece(DomainPiece& piece, const Q3& x, const Q3& invh) {
     QRing tri;
     for (int i = 0; i < 3; ++i) tri.push_back({exact_q(f->vertex(i)->point().x()), exact_q(f->vertex(i)->point().y())});
     DomainCell c;
-    c.ring = lift_ring(g.frame, tri);
-    integrate_rings(g.frame, {tri}, x, invh, c.kernel_integral, c.area);
+    c.ring = lift_ring(g.frame(), tri);
+    integrate_rings(g.frame(), {tri}, x, invh, c.kernel_integral, c.area);
     area.add(c.area);
     kern.add(c.kernel_integral);
     piece.cells.push_back(std::move(c));

@@ -38,6 +38,7 @@ using namespace exact_detail;
 // The box B(x) in exact rationals: centre, corners and inverse half-widths.
 struct ExactBox {
   Q3 x, lo, hi, invh;
+  std::shared_ptr<const PieceBox> pieces;  // x and invh for the pieces' integrals (exact_piece.h)
   ExactBox(const KernelBox& k, const Vec3& xd) : x(q3(xd)) {
     for (int m = 0; m < 3; ++m) {
       Q h(k.h[m]);
@@ -45,6 +46,7 @@ struct ExactBox {
       hi[m] = x[m] + h;
       invh[m] = 1 / h;
     }
+    pieces = std::make_shared<const PieceBox>(x, invh);
   }
 };
 
@@ -62,6 +64,7 @@ struct Receiver {
   std::size_t t = 0;
   bool filters = true;  // ExactOptions::filters: false decides everything exactly (the tests' plain path)
   PlaneFrame<Q> frame;
+  std::shared_ptr<const PieceFrame> plane;  // the frame with what its pieces' integrals share
   QRing ring;             // ccw, in projection coordinates
   std::vector<Q3> ring3;  // the same, lifted to 3-D
   // A convex cover of the ring with small rationals (the triangle itself when the box did not
@@ -125,15 +128,18 @@ struct ExactReference::Impl {
   }
 
   // Integrates K over rings given in the frame (outer ccw, holes cw), adding to a domain.
-  void integrate(const PlaneFrame<Q>& f, const std::vector<QRing>& rings, const Q3& x, const Q3& invh,
-                 std::size_t t, bool keep, Domain& d, bool deferred = true) const {
+  // `plane`: the rings' plane (its frame and shared integration data); `box`: the query's box.
+  void integrate(const std::shared_ptr<const PieceFrame>& plane, const std::vector<QRing>& rings,
+                 const std::shared_ptr<const PieceBox>& box, std::size_t t, bool keep, Domain& d,
+                 bool deferred = true) const {
     if (rings.empty() || rings[0].empty()) return;
     SqrtSum F, A;
-    auto geom = std::make_shared<const ExactPieceGeometry>(ExactPieceGeometry{f, rings});
+    const PlaneFrame<Q>& f = plane->frame;
+    auto geom = std::make_shared<const ExactPieceGeometry>(ExactPieceGeometry{plane, rings});
     // The closed form (exact_piece.h): the area exactly, the kernel integral as a certified
     // enclosure that becomes exact only where a rounding needs it.
-    if (deferred) integrate_rings_deferred(geom, x, invh, F, A);
-    else integrate_rings(f, rings, x, invh, F, A);
+    if (deferred) integrate_rings_deferred(geom, box, F, A);
+    else integrate_rings(f, rings, box->x, box->invh, F, A);
     d.factor.add(F);
     d.area.add(A);
     if (keep) {
@@ -376,7 +382,7 @@ struct ExactReference::Impl {
         }
         if (!hidden) {  // the pieces multiplied: the few's exact shadows, arranged
           ShadowSet s = shadows(r, vd, &*few);
-          if (!s.hides_all && !split_receiver(r, {&s}, Q3{}, Q3{}, false, nullptr, nullptr)) {
+          if (!s.hides_all && !split_receiver(r, {&s}, nullptr, false, nullptr, nullptr)) {
             s.hides_all = true;
             s.net.clear();
           }
@@ -518,7 +524,7 @@ struct ExactReference::Impl {
   // `within`: the region of an earlier arrangement takes the place of the receiver (its boundary
   // edges carry the receiver winding); `region`: where to leave this arrangement's visible region.
   // Returns whether some part is visible.
-  bool split_receiver(const Receiver& r, const std::vector<const ShadowSet*>& sets, const Q3& x, const Q3& invh,
+  bool split_receiver(const Receiver& r, const std::vector<const ShadowSet*>& sets, const std::shared_ptr<const PieceBox>& box,
                       bool keep, Domain* vis, Domain* hid, const VisibleRegion* within = nullptr,
                       VisibleRegion* region = nullptr) const {
     bool none = true;
@@ -622,7 +628,7 @@ struct ExactReference::Impl {
         QRing h = ring_of(*c);
         if (!h.empty()) rings.push_back(std::move(h));
       }
-      integrate(r.frame, rings, x, invh, r.t, keep, *d, r.filters);
+      integrate(r.plane, rings, box, r.t, keep, *d, r.filters);
     }
     return visible;
   }
@@ -683,6 +689,7 @@ struct ExactReference::Impl {
         for (int m = 0; m < 3; ++m) r.cover_centroid[m] += P[m];
       for (int m = 0; m < 3; ++m) r.cover_centroid[m] /= Q(long(cover.size()));
       r.ring = ring;
+      r.plane = std::make_shared<const PieceFrame>(r.frame);
       if (whole) r.ring3 = r.cover3;
       else
         for (const auto& p : ring) r.ring3.push_back(r.frame.lift(p));
@@ -792,14 +799,14 @@ SqrtSum ExactReference::tangent_factor(const KernelBox& k, const Vec3& xd, std::
   SqrtSum zero;
   if (!f.init(tr)) return zero;
   const ExactBox box(k, xd);
-  const Q3 &x = box.x, &lo = box.lo, &hi = box.hi, &invh = box.invh;
+  const Q3 &lo = box.lo, &hi = box.hi;
   // The plane's part inside the box projects into the box's rectangle on axes i, j.
   QRing ring = f.clip_to_box({{lo[f.i], lo[f.j]}, {hi[f.i], lo[f.j]}, {hi[f.i], hi[f.j]}, {lo[f.i], hi[f.j]}}, lo, hi);
   if (ring.size() < 3) return zero;
   ring = simplify_ring(ring);
   if (ring.empty()) return zero;
   Domain d;
-  impl_->integrate(f, {ring}, x, invh, t, false, d);
+  impl_->integrate(std::make_shared<const PieceFrame>(f), {ring}, box.pieces, t, false, d);
   return d.factor;
 }
 
@@ -809,7 +816,7 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
   auto t0 = std::chrono::steady_clock::now();
   ExactQueryResult res;
   const ExactBox box(k, xd);
-  const Q3 &x = box.x, &lo = box.lo, &hi = box.hi, &invh = box.invh;
+  const Q3 &lo = box.lo, &hi = box.hi;
   std::vector<Receiver> rs = impl_->receivers(lo, hi);
   WorkCounters work;
   for (auto& r : rs) {
@@ -818,7 +825,7 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
   }
   tbb::parallel_for(std::size_t(0), rs.size(), [&](std::size_t i) {
     Receiver& r = rs[i];
-    impl_->integrate(r.frame, {r.ring}, x, invh, r.t, opt.keep_pieces, r.whole, opt.filters);
+    impl_->integrate(r.plane, {r.ring}, box.pieces, r.t, opt.keep_pieces, r.whole, opt.filters);
   });
   for (const auto& r : rs) append(res.full, r.whole);
 
@@ -843,7 +850,7 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
     };
     blocks([&](std::size_t i, std::vector<std::size_t>& carry) {
       sy[i] = impl_->shadows(rs[i], y, nullptr, &carry);
-      impl_->split_receiver(rs[i], {&sy[i]}, x, invh, opt.keep_pieces, &dy[i], opt.hidden ? &dh[i] : nullptr, nullptr,
+      impl_->split_receiver(rs[i], {&sy[i]}, box.pieces, opt.keep_pieces, &dy[i], opt.hidden ? &dh[i] : nullptr, nullptr,
                             vr.empty() ? nullptr : &vr[i]);
     });
     auto gather = [](const std::vector<Domain>& parts, Domain& d) {
@@ -872,9 +879,9 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
           if (sa.hides_all) return;
           if (sa.no_edges()) da[i] = dy[i];  // a sees all of it: V(y, x, a) is D(y, x) there
           else if (vr[i].valid)  // a's shadows on y's visible region (its boundary, not y's shadows)
-            impl_->split_receiver(rs[i], {&sa}, x, invh, opt.keep_pieces, &da[i], nullptr, &vr[i]);
+            impl_->split_receiver(rs[i], {&sa}, box.pieces, opt.keep_pieces, &da[i], nullptr, &vr[i]);
           else  // y sees all of the receiver
-            impl_->split_receiver(rs[i], {&sa}, x, invh, opt.keep_pieces, &da[i], nullptr);
+            impl_->split_receiver(rs[i], {&sa}, box.pieces, opt.keep_pieces, &da[i], nullptr);
         });
         Domain d;
         gather(da, d);

@@ -16,11 +16,40 @@
 
 namespace vkd {
 
+using PieceInterval = MpfrInterval<192>;  // the deferred kernel integrals' enclosures
+
+/// What the integrals of the pieces of one plane share, computed once per plane (receiver): the
+/// frame, its lift coefficients as intervals, and the area element 1 / |N_k| times |N|, the
+/// latter reduced once (exact_number.h).
+struct PieceFrame {
+  PlaneFrame<mpq_class> frame;
+  PieceInterval alpha, beta, gamma;
+  mpq_class inv_nk;          // 1 / |N_k|
+  mpq_class kernel_coef;     // (27/64) / |N_k|: F = kernel_coef x (the ring kernel integral) x |N|
+  ReducedNorm norm;          // |N|
+  explicit PieceFrame(const PlaneFrame<mpq_class>& f)
+      : frame(f), alpha(f.alpha), beta(f.beta), gamma(f.gamma), norm(reduced_norm(f.N.data())) {
+    const ScaledNorm<mpq_class> e = exact_area_element(f);
+    inv_nk = e.coef;
+    kernel_coef = finish_piece(RingIntegral<mpq_class>{mpq_class(1), mpq_class(0)}, e).factor.coef;
+  }
+};
+
+/// The kernel box of a query: its centre x and inverse half-widths invh, exact and as intervals.
+struct PieceBox {
+  std::array<mpq_class, 3> x, invh;
+  std::array<PieceInterval, 3> xi, hi;
+  PieceBox(const std::array<mpq_class, 3>& x_, const std::array<mpq_class, 3>& invh_)
+      : x(x_), invh(invh_), xi{PieceInterval(x_[0]), PieceInterval(x_[1]), PieceInterval(x_[2])},
+        hi{PieceInterval(invh_[0]), PieceInterval(invh_[1]), PieceInterval(invh_[2])} {}
+};
+
 /// A piece exactly as computed: rational rings in the projection coordinates of its triangle's
 /// plane frame (outer ring counter-clockwise, then holes clockwise).
 struct ExactPieceGeometry {
-  PlaneFrame<mpq_class> frame;
+  std::shared_ptr<const PieceFrame> plane;
   std::vector<std::vector<Pt2<mpq_class>>> rings;
+  const PlaneFrame<mpq_class>& frame() const { return plane->frame; }
 };
 
 /// The exact ring integrals (kernel without (3/4)^3 and area, both in projection coordinates) of
@@ -56,13 +85,14 @@ inline void integrate_rings(const PlaneFrame<mpq_class>& f, const std::vector<st
 /// The same as integrate_rings, with the kernel integral deferred: the closed form is evaluated
 /// now in outward-rounded MPFR interval arithmetic (192 bits) on the exact vertices, a certified
 /// enclosure of the exact value, and exactly (as integrate_rings does) only if a rounding or a
-/// comparison needs it (exact_number.h). The area is exact at once (it is cheap). `geom` must
-/// outlive nothing: it is shared by the deferred computation.
-inline void integrate_rings_deferred(std::shared_ptr<const ExactPieceGeometry> geom, const std::array<mpq_class, 3>& x,
-                                     const std::array<mpq_class, 3>& invh, SqrtSum& factor, SqrtSum& area) {
+/// comparison needs it (exact_number.h). The area is exact at once (it is cheap). `geom` and
+/// `box` are shared by the deferred computation.
+inline void integrate_rings_deferred(std::shared_ptr<const ExactPieceGeometry> geom, std::shared_ptr<const PieceBox> box,
+                                     SqrtSum& factor, SqrtSum& area) {
   using Q = mpq_class;
-  using I = MpfrInterval<192>;
-  const PlaneFrame<Q>& f = geom->frame;
+  using I = PieceInterval;
+  const PieceFrame& pf = *geom->plane;
+  const PlaneFrame<Q>& f = pf.frame;
   const auto& rings = geom->rings;
   if (rings.empty() || rings[0].empty()) return;
   // Exact area: sum of the fan determinants / 2.
@@ -72,13 +102,12 @@ inline void integrate_rings_deferred(std::shared_ptr<const ExactPieceGeometry> g
     for (std::size_t e = 0; e < r.size() && r.size() >= 3; ++e) ar += cross2(o, r[e], r[(e + 1) % r.size()]);
   ar /= 2;
   // The kernel integral as an enclosure: inputs converted outward, every operation outward.
-  const I alpha(f.alpha), beta(f.beta), gamma(f.gamma);
-  const I xi[3] = {I(x[0]), I(x[1]), I(x[2])}, hi[3] = {I(invh[0]), I(invh[1]), I(invh[2])};
+  const auto &xi = box->xi, &hi = box->hi;
   auto to_u = [&](const Pt2<I>& p) {
     std::array<I, 3> P;
     P[f.i] = p[0];
     P[f.j] = p[1];
-    P[f.k] = alpha * p[0] + beta * p[1] + gamma;
+    P[f.k] = pf.alpha * p[0] + pf.beta * p[1] + pf.gamma;
     return std::array<I, 3>{(P[0] - xi[0]) * hi[0], (P[1] - xi[1]) * hi[1], (P[2] - xi[2]) * hi[2]};
   };
   RingIntegral<I> ri;
@@ -89,17 +118,17 @@ inline void integrate_rings_deferred(std::shared_ptr<const ExactPieceGeometry> g
     for (const auto& p : r) ring.push_back({I(p[0]), I(p[1])});
     add_ring(ri, ring, oi, to_u);
   }
-  // The finish with the kernel integral left as a factor of 1: it is the deferred number below.
-  const PieceValues<ScaledNorm<Q>> p = finish_piece(RingIntegral<Q>{Q(1), ar}, exact_area_element(f));
+  // F = kernel_coef x K x |N| with K the deferred number below (finish_piece's formula); the area
+  // ar x inv_nk x |N|.
   const I& K = ri.kernel;
   if (!(mpfr_zero_p(K.lo()) && mpfr_zero_p(K.hi()))) {
-    std::array<Q, 3> xc = x, hc = invh;
-    auto c = std::make_shared<const DeferredRational>(K.lo(), K.hi(), [geom, xc, hc] {
-      return exact_ring_integral(geom->frame, geom->rings, xc, hc).kernel;
+    auto c = std::make_shared<const DeferredRational>(K.lo(), K.hi(), [geom, box] {
+      return exact_ring_integral(geom->frame(), geom->rings, box->x, box->invh).kernel;
     });
-    factor.add_times_norm(p.factor.coef, std::move(c), p.factor.v.data());
+    factor.add_times_norm(pf.kernel_coef, std::move(c), pf.norm);
   }
-  if (p.area.coef > 0) area.add_times_norm(p.area.coef, p.area.v.data());
+  const Q area_coef = ar * pf.inv_nk;
+  if (area_coef > 0) area.add_times_norm(area_coef, pf.norm);
 }
 
 }  // namespace vkd

@@ -138,16 +138,33 @@ bool SqrtSum::is_zero() const {
   return terms_.empty() && deferred_.empty();
 }
 
-void SqrtSum::add_times_norm(const mpq_class& m, std::shared_ptr<const DeferredRational> c, const mpq_class v[3]) {
-  if (m <= 0) throw std::logic_error("SqrtSum: non-positive multiplier");
+ReducedNorm reduced_norm(const mpq_class v[3]) {
+  // sqrt(a/b) = sqrt(a b) / b
   const mpq_class r = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-  if (r == 0) return;
-  mpz_class n = r.get_num() * r.get_den();
+  ReducedNorm out;
+  if (r == 0) return out;  // radicand 0
+  out.radicand = r.get_num() * r.get_den();
   mpz_class s = 1;
-  reduce_radicand(n, s);
-  mpq_class mult = m * mpq_class(s, r.get_den());
-  mult.canonicalize();
-  deferred_.push_back({n, mult, std::move(c)});
+  reduce_radicand(out.radicand, s);
+  out.scale = mpq_class(s, r.get_den());
+  out.scale.canonicalize();
+  return out;
+}
+
+void SqrtSum::add_times_norm(const mpq_class& m, std::shared_ptr<const DeferredRational> c, const mpq_class v[3]) {
+  add_times_norm(m, std::move(c), reduced_norm(v));
+}
+
+void SqrtSum::add_times_norm(const mpq_class& m, std::shared_ptr<const DeferredRational> c, const ReducedNorm& n) {
+  if (m <= 0) throw std::logic_error("SqrtSum: non-positive multiplier");
+  if (n.radicand == 0) return;
+  deferred_.push_back({n.radicand, m * n.scale, std::move(c)});
+}
+
+void SqrtSum::add_times_norm(const mpq_class& c, const ReducedNorm& n) {
+  if (c < 0) throw std::logic_error("SqrtSum: negative term");
+  if (c == 0 || n.radicand == 0) return;
+  terms_[n.radicand] += c * n.scale;
 }
 
 double round_to_double(const mpq_class& q) {
@@ -168,9 +185,7 @@ void SqrtSum::add(const mpq_class& c, const mpq_class& r) {
   terms_[n] += coef;
 }
 
-void SqrtSum::add_times_norm(const mpq_class& c, const mpq_class v[3]) {
-  add(c, v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-}
+void SqrtSum::add_times_norm(const mpq_class& c, const mpq_class v[3]) { add_times_norm(c, reduced_norm(v)); }
 
 void SqrtSum::add(const SqrtSum& o) {
   if (&o == this) {  // x.add(x): from a copy (the deferred list would grow while it is read)

@@ -31,6 +31,15 @@ class DeferredRational {
   mutable mpq_class value_;
 };
 
+/// |v| of a rational vector v as  scale sqrt(radicand):  the reduced integer radicand (small
+/// square factors removed) and the rational scale that SqrtSum::add_times_norm would compute for
+/// v, once, for a plane normal shared by many pieces. radicand is 0 when v = 0.
+struct ReducedNorm {
+  mpz_class radicand;
+  mpq_class scale;
+};
+ReducedNorm reduced_norm(const mpq_class v[3]);
+
 /// An exact non-negative real  sum_m c_m sqrt(m)  with rational c_m >= 0 and integer radicands
 /// m >= 1 (small square factors removed). Every factor and area vkd computes is of this form: each
 /// planar piece contributes (rational) x |N| where N is its plane's rational normal.
@@ -44,6 +53,9 @@ class SqrtSum {
   /// computed exactly only when the enclosures do not decide a rounding, or when an exact
   /// comparison (==, termwise_le, terms(), an undecided is_zero()) asks for it.
   void add_times_norm(const mpq_class& m, std::shared_ptr<const DeferredRational> c, const mpq_class v[3]);
+  /// The same two, with |v| given by reduced_norm(v): the very same terms.
+  void add_times_norm(const mpq_class& c, const ReducedNorm& n);
+  void add_times_norm(const mpq_class& m, std::shared_ptr<const DeferredRational> c, const ReducedNorm& n);
   void add(const SqrtSum& o);
   bool is_zero() const;
   /// Coefficient-wise <= : a sufficient (not necessary) exact test of  this <= o.
