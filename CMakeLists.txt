@@ -154,6 +154,8 @@ add_executable(vkd_tests
   tests/estimate/mc_normalizer_test.cpp
   tests/stiff/stiff_cases_test.cpp
   tests/src/double_double_test.cpp
+  tests/src/dd_interval_test.cpp
+  tests/reference/exact_piece_test.cpp
   tests/src/mesh_check_test.cpp
   tests/src/json_lines_test.cpp
   tests/report/error_report_test.cpp

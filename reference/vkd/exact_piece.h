@@ -5,9 +5,11 @@
 #include <gmpxx.h>
 
 #include <array>
+#include <cmath>
 #include <memory>
 #include <vector>
 
+#include "vkd/dd_interval.h"
 #include "vkd/exact_number.h"
 #include "vkd/mpfr_interval.h"
 #include "vkd/piece_finish.h"
@@ -16,19 +18,33 @@
 
 namespace vkd {
 
-using PieceInterval = MpfrInterval<192>;  // the deferred kernel integrals' enclosures
+using PieceInterval = MpfrInterval<192>;  // the deferred kernel integrals' refined enclosures
+
+/// A certified double-double enclosure of a rational (dd_interval.h): exact when q is a double;
+/// else hi = q truncated, lo = (q - hi) truncated (hi + lo is renormalized exactly), and the radius
+/// bounds the truncation of lo (less than one ulp of lo, <= 2^-52 |lo|).
+inline DDInterval dd_interval(const mpq_class& q) {
+  const double hi = q.get_d();
+  if (mpz_sizeinbase(q.get_num_mpz_t(), 2) <= 53 && mpz_popcount(q.get_den_mpz_t()) == 1 &&
+      mpz_sizeinbase(q.get_den_mpz_t(), 2) <= 1000)
+    return DDInterval(hi);  // q is this double (as rational_interval.h decides)
+  const mpq_class rest = q - hi;
+  const double lo = rest.get_d();
+  return DDInterval::around(DD::fast_two_sum(hi, lo), std::fabs(lo) * 0x1p-52 + 0x1p-1000);
+}
 
 /// What the integrals of the pieces of one plane share, computed once per plane (receiver): the
-/// frame, its lift coefficients as intervals, and the area element 1 / |N_k| times |N|, the
-/// latter reduced once (exact_number.h).
+/// frame, its lift coefficients as double-double intervals, and the area element 1 / |N_k| times
+/// |N|, the latter reduced once (exact_number.h).
 struct PieceFrame {
   PlaneFrame<mpq_class> frame;
-  PieceInterval alpha, beta, gamma;
+  DDInterval alpha_dd, beta_dd, gamma_dd;
   mpq_class inv_nk;          // 1 / |N_k|
   mpq_class kernel_coef;     // (27/64) / |N_k|: F = kernel_coef x (the ring kernel integral) x |N|
   ReducedNorm norm;          // |N|
   explicit PieceFrame(const PlaneFrame<mpq_class>& f)
-      : frame(f), alpha(f.alpha), beta(f.beta), gamma(f.gamma), norm(reduced_norm(f.N.data())) {
+      : frame(f), alpha_dd(dd_interval(f.alpha)),
+        beta_dd(dd_interval(f.beta)), gamma_dd(dd_interval(f.gamma)), norm(reduced_norm(f.N.data())) {
     const ScaledNorm<mpq_class> e = exact_area_element(f);
     inv_nk = e.coef;
     kernel_coef = finish_piece(RingIntegral<mpq_class>{mpq_class(1), mpq_class(0)}, e).factor.coef;
@@ -39,9 +55,12 @@ struct PieceFrame {
 struct PieceBox {
   std::array<mpq_class, 3> x, invh;
   std::array<PieceInterval, 3> xi, hi;
+  std::array<DDInterval, 3> x_dd, invh_dd;
   PieceBox(const std::array<mpq_class, 3>& x_, const std::array<mpq_class, 3>& invh_)
       : x(x_), invh(invh_), xi{PieceInterval(x_[0]), PieceInterval(x_[1]), PieceInterval(x_[2])},
-        hi{PieceInterval(invh_[0]), PieceInterval(invh_[1]), PieceInterval(invh_[2])} {}
+        hi{PieceInterval(invh_[0]), PieceInterval(invh_[1]), PieceInterval(invh_[2])},
+        x_dd{dd_interval(x_[0]), dd_interval(x_[1]), dd_interval(x_[2])},
+        invh_dd{dd_interval(invh_[0]), dd_interval(invh_[1]), dd_interval(invh_[2])} {}
 };
 
 /// A piece exactly as computed: rational rings in the projection coordinates of its triangle's
@@ -82,17 +101,42 @@ inline void integrate_rings(const PlaneFrame<mpq_class>& f, const std::vector<st
   if (p.area.coef > 0) area.add_times_norm(p.area.coef, p.area.v.data());
 }
 
+/// The ring kernel integral of a piece (exact_ring_integral's, without the area) as an
+/// enclosure in the interval type I: its inputs converted by `conv` (mpq -> I, outward), the plane
+/// and box data taken from `lift` (alpha, beta, gamma) and `xb`, `hb` (x and invh) as I.
+template <class I, class Conv>
+I ring_kernel_enclosure(const ExactPieceGeometry& g, const std::array<I, 3>& lift, const std::array<I, 3>& xb,
+                        const std::array<I, 3>& hb, const Conv& conv) {
+  const PlaneFrame<mpq_class>& f = g.frame();
+  auto to_u = [&](const Pt2<I>& p) {
+    std::array<I, 3> P;
+    P[f.i] = p[0];
+    P[f.j] = p[1];
+    P[f.k] = lift[0] * p[0] + lift[1] * p[1] + lift[2];
+    return std::array<I, 3>{(P[0] - xb[0]) * hb[0], (P[1] - xb[1]) * hb[1], (P[2] - xb[2]) * hb[2]};
+  };
+  RingIntegral<I> ri;
+  const Pt2<I> oi{conv(g.rings[0][0][0]), conv(g.rings[0][0][1])};
+  std::vector<Pt2<I>> ring;
+  for (const auto& r : g.rings) {
+    ring.clear();
+    ring.reserve(r.size());
+    for (const auto& p : r) ring.push_back({conv(p[0]), conv(p[1])});
+    add_ring(ri, ring, oi, to_u);
+  }
+  return ri.kernel;
+}
+
 /// The same as integrate_rings, with the kernel integral deferred: the closed form is evaluated
-/// now in outward-rounded MPFR interval arithmetic (192 bits) on the exact vertices, a certified
-/// enclosure of the exact value, and exactly (as integrate_rings does) only if a rounding or a
-/// comparison needs it (exact_number.h). The area is exact at once (it is cheap). `geom` and
-/// `box` are shared by the deferred computation.
+/// now in certified double-double arithmetic (dd_interval.h) on the exact vertices, an enclosure
+/// of the exact value (relative width ~1e-30); if a rounding needs more, in outward-rounded MPFR
+/// interval arithmetic (192 bits); and exactly (as integrate_rings does) only if that does not
+/// decide either, or a comparison needs it (exact_number.h). The area is exact at once (it is
+/// cheap). `geom` and `box` are shared by the deferred computations.
 inline void integrate_rings_deferred(std::shared_ptr<const ExactPieceGeometry> geom, std::shared_ptr<const PieceBox> box,
                                      SqrtSum& factor, SqrtSum& area) {
   using Q = mpq_class;
-  using I = PieceInterval;
   const PieceFrame& pf = *geom->plane;
-  const PlaneFrame<Q>& f = pf.frame;
   const auto& rings = geom->rings;
   if (rings.empty() || rings[0].empty()) return;
   // Exact area: sum of the fan determinants / 2.
@@ -101,30 +145,35 @@ inline void integrate_rings_deferred(std::shared_ptr<const ExactPieceGeometry> g
   for (const auto& r : rings)
     for (std::size_t e = 0; e < r.size() && r.size() >= 3; ++e) ar += cross2(o, r[e], r[(e + 1) % r.size()]);
   ar /= 2;
-  // The kernel integral as an enclosure: inputs converted outward, every operation outward.
-  const auto &xi = box->xi, &hi = box->hi;
-  auto to_u = [&](const Pt2<I>& p) {
-    std::array<I, 3> P;
-    P[f.i] = p[0];
-    P[f.j] = p[1];
-    P[f.k] = pf.alpha * p[0] + pf.beta * p[1] + pf.gamma;
-    return std::array<I, 3>{(P[0] - xi[0]) * hi[0], (P[1] - xi[1]) * hi[1], (P[2] - xi[2]) * hi[2]};
-  };
-  RingIntegral<I> ri;
-  const Pt2<I> oi{I(o[0]), I(o[1])};
-  for (const auto& r : rings) {
-    std::vector<Pt2<I>> ring;
-    ring.reserve(r.size());
-    for (const auto& p : r) ring.push_back({I(p[0]), I(p[1])});
-    add_ring(ri, ring, oi, to_u);
-  }
   // F = kernel_coef x K x |N| with K the deferred number below (finish_piece's formula); the area
   // ar x inv_nk x |N|.
-  const I& K = ri.kernel;
-  if (!(mpfr_zero_p(K.lo()) && mpfr_zero_p(K.hi()))) {
-    auto c = std::make_shared<const DeferredRational>(K.lo(), K.hi(), [geom, box] {
+  const DDInterval K = ring_kernel_enclosure<DDInterval>(*geom, {pf.alpha_dd, pf.beta_dd, pf.gamma_dd}, box->x_dd,
+                                                         box->invh_dd, [](const Q& q) { return dd_interval(q); });
+  if (!(K == DDInterval(0))) {
+    // The enclosure m +- r in 192-bit MPFR, rounded outward (m.hi is exact there).
+    mpfr_t lo, hi;
+    mpfr_init2(lo, DeferredRational::kRefinePrecision);
+    mpfr_init2(hi, DeferredRational::kRefinePrecision);
+    const DD& m = K.mid();
+    mpfr_set_d(lo, m.hi, MPFR_RNDD);
+    mpfr_add_d(lo, lo, m.lo, MPFR_RNDD);
+    mpfr_sub_d(lo, lo, K.rad(), MPFR_RNDD);
+    mpfr_set_d(hi, m.hi, MPFR_RNDU);
+    mpfr_add_d(hi, hi, m.lo, MPFR_RNDU);
+    mpfr_add_d(hi, hi, K.rad(), MPFR_RNDU);
+    auto refine = [geom, box](mpfr_ptr rlo, mpfr_ptr rhi) {
+      const PlaneFrame<Q>& f = geom->frame();
+      const PieceInterval k = ring_kernel_enclosure<PieceInterval>(
+          *geom, {PieceInterval(f.alpha), PieceInterval(f.beta), PieceInterval(f.gamma)}, box->xi, box->hi,
+          [](const Q& q) { return PieceInterval(q); });
+      mpfr_set(rlo, k.lo(), MPFR_RNDD);
+      mpfr_set(rhi, k.hi(), MPFR_RNDU);
+    };
+    auto c = std::make_shared<const DeferredRational>(lo, hi, std::move(refine), [geom, box] {
       return exact_ring_integral(geom->frame(), geom->rings, box->x, box->invh).kernel;
     });
+    mpfr_clear(lo);
+    mpfr_clear(hi);
     factor.add_times_norm(pf.kernel_coef, std::move(c), pf.norm);
   }
   const Q area_coef = ar * pf.inv_nk;

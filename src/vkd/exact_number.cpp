@@ -110,9 +110,31 @@ DeferredRational::DeferredRational(mpfr_srcptr lo, mpfr_srcptr hi, std::function
   mpfr_set(hi_, hi, MPFR_RNDU);
 }
 
+DeferredRational::DeferredRational(mpfr_srcptr lo, mpfr_srcptr hi, Refine refine, std::function<mpq_class()> compute)
+    : DeferredRational(lo, hi, std::move(compute)) {
+  refine_ = std::move(refine);
+  mpfr_init2(rlo_, kRefinePrecision);
+  mpfr_init2(rhi_, kRefinePrecision);
+}
+
 DeferredRational::~DeferredRational() {
   mpfr_clear(lo_);
   mpfr_clear(hi_);
+  if (refine_) {
+    mpfr_clear(rlo_);
+    mpfr_clear(rhi_);
+  }
+}
+
+bool DeferredRational::refine() const {
+  if (!refine_ || refined_.load(std::memory_order_acquire)) return false;
+  bool did = false;
+  std::call_once(refine_once_, [&] {
+    refine_(rlo_, rhi_);
+    refined_.store(true, std::memory_order_release);
+    did = true;
+  });
+  return did;
 }
 
 const mpq_class& DeferredRational::exact() const {
@@ -129,12 +151,19 @@ void SqrtSum::materialize() const {
   deferred_.clear();
 }
 
+bool SqrtSum::refine_deferred() const {
+  bool any = false;
+  for (const auto& d : deferred_) any = d.c->refine() || any;
+  return any;
+}
+
 bool SqrtSum::is_zero() const {
-  for (const auto& d : deferred_)
-    if (mpfr_sgn(d.c->lo()) <= 0) {  // the enclosure does not show it positive: decide exactly
-      materialize();
-      break;
-    }
+  auto undecided = [&] {
+    for (const auto& d : deferred_)
+      if (mpfr_sgn(d.c->lo()) <= 0) return true;  // the enclosure does not show it positive
+    return false;
+  };
+  if (undecided() && !(refine_deferred() && !undecided())) materialize();  // decide exactly
   return terms_.empty() && deferred_.empty();
 }
 
@@ -208,11 +237,14 @@ bool SqrtSum::termwise_le(const SqrtSum& o) const {
 }
 
 double SqrtSum::to_double() const {
-  if (!deferred_.empty()) {  // first by the enclosures alone
-    Mpfr lo(128), hi(128);
-    SqrtSumEval::run(*this, 128, lo, hi);
-    double a = mpfr_get_d(lo.v, MPFR_RNDN), b = mpfr_get_d(hi.v, MPFR_RNDN);
-    if (a == b && mpfr_sgn(lo.v) >= 0) return a;
+  if (!deferred_.empty()) {  // first by the enclosures alone, then by the refined ones
+    for (int pass = 0; pass < 2; ++pass) {
+      if (pass == 1 && !refine_deferred()) break;
+      Mpfr lo(128), hi(128);
+      SqrtSumEval::run(*this, 128, lo, hi);
+      double a = mpfr_get_d(lo.v, MPFR_RNDN), b = mpfr_get_d(hi.v, MPFR_RNDN);
+      if (a == b && mpfr_sgn(lo.v) >= 0) return a;
+    }
     materialize();
   }
   if (terms_.empty()) return 0.0;
@@ -258,10 +290,13 @@ std::string SqrtSum::to_decimal(int digits) const {
   if (digits < 1 || digits > 100) throw std::invalid_argument("digits must be in 1..100");
   const mpfr_prec_t p0 = 64 + mpfr_prec_t(digits * 3.33);
   std::string out;
-  if (!deferred_.empty()) {  // first by the enclosures alone; if they do not decide, exactly
-    Mpfr lo(p0), hi(p0);
-    SqrtSumEval::run(*this, p0, lo, hi);
-    if (mpfr_sgn(lo.v) > 0 && same_decimal(lo, hi, digits, out)) return out;
+  if (!deferred_.empty()) {  // first by the enclosures alone, then by the refined ones; else exactly
+    for (int pass = 0; pass < 2; ++pass) {
+      if (pass == 1 && !refine_deferred()) break;
+      Mpfr lo(p0), hi(p0);
+      SqrtSumEval::run(*this, p0, lo, hi);
+      if (mpfr_sgn(lo.v) > 0 && same_decimal(lo, hi, digits, out)) return out;
+    }
     materialize();
   }
   if (terms_.empty()) return "0";

@@ -3,6 +3,7 @@
 #include <gmpxx.h>
 #include <mpfr.h>
 
+#include <atomic>
 #include <functional>
 #include <map>
 #include <memory>
@@ -13,19 +14,30 @@
 namespace vkd {
 
 /// A rational known now by a certified enclosure lo <= c <= hi (two MPFR numbers) and exactly on
-/// demand: `exact()` runs the given computation once (thread-safe) and keeps its result.
+/// demand: `exact()` runs the given computation once (thread-safe) and keeps its result. It may
+/// also have a tighter enclosure on demand: `refine()` runs the given refinement once
+/// (thread-safe), which writes an enclosure at kRefinePrecision bits; lo() and hi() then give it.
 class DeferredRational {
  public:
+  static constexpr mpfr_prec_t kRefinePrecision = 192;
+  using Refine = std::function<void(mpfr_ptr lo, mpfr_ptr hi)>;
   DeferredRational(mpfr_srcptr lo, mpfr_srcptr hi, std::function<mpq_class()> compute);
+  DeferredRational(mpfr_srcptr lo, mpfr_srcptr hi, Refine refine, std::function<mpq_class()> compute);
   ~DeferredRational();
   DeferredRational(const DeferredRational&) = delete;
   DeferredRational& operator=(const DeferredRational&) = delete;
-  mpfr_srcptr lo() const { return lo_; }
-  mpfr_srcptr hi() const { return hi_; }
+  mpfr_srcptr lo() const { return refined_.load(std::memory_order_acquire) ? rlo_ : lo_; }
+  mpfr_srcptr hi() const { return refined_.load(std::memory_order_acquire) ? rhi_ : hi_; }
+  /// Computes the tighter enclosure if there is one and it is not there yet: true when it did.
+  bool refine() const;
   const mpq_class& exact() const;
 
  private:
   mpfr_t lo_, hi_;
+  Refine refine_;
+  mutable mpfr_t rlo_, rhi_;  // the refined enclosure (initialized only with a refinement)
+  mutable std::once_flag refine_once_;
+  mutable std::atomic<bool> refined_{false};
   std::function<mpq_class()> compute_;
   mutable std::once_flag once_;
   mutable mpq_class value_;
@@ -88,6 +100,7 @@ class SqrtSum {
     std::shared_ptr<const DeferredRational> c;
   };
   void materialize() const;  // moves every deferred term into terms_, exactly
+  bool refine_deferred() const;  // refines every deferred term's enclosure: true when any changed
   // Both are mutable: materializing changes the representation, never the value.
   mutable std::map<mpz_class, mpq_class> terms_;
   mutable std::vector<Deferred> deferred_;

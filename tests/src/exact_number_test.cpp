@@ -99,3 +99,58 @@ TEST_CASE("SqrtSum deferred terms: the enclosure decides the rounding, else the 
   e2.add(mpq_class(20, 21), 1);
   CHECK(d2 == e2);
 }
+
+TEST_CASE("SqrtSum deferred terms: a refinable enclosure is refined before anything is computed exactly", "[exact_number]") {
+  // c = 1 + 2^-53 + 2^-120: the first enclosure (width 2^-100) straddles the midpoint between 1
+  // and the next double, the refined one (192 bits, exact here) does not; c = 1 + 2^-53 + 2^-230
+  // needs the exact value even then.
+  const mpq_class one[3] = {1, 0, 0};
+  auto make = [](const mpq_class& q, double width, int* refines, int* calls) {
+    mpfr_t lo, hi;
+    mpfr_init2(lo, 192);
+    mpfr_init2(hi, 192);
+    mpfr_set_q(lo, q.get_mpq_t(), MPFR_RNDD);
+    mpfr_set_q(hi, q.get_mpq_t(), MPFR_RNDU);
+    mpfr_sub_d(lo, lo, width, MPFR_RNDD);
+    mpfr_add_d(hi, hi, width, MPFR_RNDU);
+    auto d = std::make_shared<const vkd::DeferredRational>(
+        lo, hi,
+        [q, refines](mpfr_ptr rlo, mpfr_ptr rhi) {
+          ++*refines;
+          mpfr_set_q(rlo, q.get_mpq_t(), MPFR_RNDD);
+          mpfr_set_q(rhi, q.get_mpq_t(), MPFR_RNDU);
+        },
+        [q, calls] {
+          ++*calls;
+          return q;
+        });
+    mpfr_clear(lo);
+    mpfr_clear(hi);
+    return d;
+  };
+  const mpq_class e53 = mpq_class(1) / (mpz_class(1) << 53);
+  int refines = 0, calls = 0;
+  SqrtSum a;
+  const mpq_class ca = 1 + e53 + mpq_class(1) / (mpz_class(1) << 120);
+  a.add_times_norm(mpq_class(1), make(ca, std::ldexp(1.0, -100), &refines, &calls), one);
+  CHECK(a.to_double() == 1 + std::ldexp(1.0, -52));
+  CHECK(refines == 1);
+  CHECK(calls == 0);
+  CHECK(a.to_double() == 1 + std::ldexp(1.0, -52));  // refined once only
+  CHECK(refines == 1);
+  refines = calls = 0;
+  SqrtSum b;
+  const mpq_class cb = 1 + e53 + mpq_class(1) / (mpz_class(1) << 230);
+  b.add_times_norm(mpq_class(1), make(cb, std::ldexp(1.0, -100), &refines, &calls), one);
+  CHECK(b.to_decimal(17) == "1.0000000000000001");
+  CHECK(b.to_double() == 1 + std::ldexp(1.0, -52));
+  CHECK(refines == 1);
+  CHECK(calls == 1);
+  // a wide enclosure of a positive number: is_zero refines, never computes exactly
+  refines = calls = 0;
+  SqrtSum z;
+  z.add_times_norm(mpq_class(1), make(mpq_class(1, 3), 1.0, &refines, &calls), one);
+  CHECK_FALSE(z.is_zero());
+  CHECK(refines == 1);
+  CHECK(calls == 0);
+}

@@ -1,0 +1,93 @@
+// Tests of the pieces' integrals (reference/vkd/exact_piece.h): the double-double enclosure of
+// a ring's kernel integral holds the exact rational value on random planes and polygons (tilted,
+// far from the origin, rational vertices), and the deferred SqrtSum rounds exactly like the
+// eager exact one at 17, 30 and 50 digits.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <random>
+
+#include "vkd/exact_piece.h"
+
+using namespace vkd;
+using Q = mpq_class;
+
+namespace {
+
+bool holds(const DDInterval& x, const Q& q) {
+  const Q m = Q(x.mid().hi) + Q(x.mid().lo), r(x.rad());
+  return m - r <= q && q <= m + r;
+}
+
+// A random triangle's frame and a random polygon in it (projection coordinates, ccw), inside the
+// box around the triangle's first vertex: vertices near a circle of radius 1/2 around it, with
+// rational coordinates p/7 (so |u| <= 1/2 on every axis: the integrand is positive).
+struct RandomPiece {
+  std::shared_ptr<const ExactPieceGeometry> geom;
+  std::shared_ptr<const PieceBox> box;
+};
+RandomPiece random_piece(std::mt19937_64& g) {
+  std::uniform_real_distribution<double> U(-1, 1);
+  const double far = std::uniform_int_distribution<int>(0, 1)(g) ? 1000.0 : 0.0;
+  std::array<std::array<Q, 3>, 3> tri;
+  for (auto& p : tri)
+    for (auto& c : p) c = Q(far + 3 * U(g));
+  PlaneFrame<Q> f;
+  if (!f.init(tri)) return {};
+  const std::array<Q, 3> x = tri[0];
+  const std::array<Q, 3> invh{Q(1) / Q(3), Q(2, 5), Q(1) / Q(2)};
+  std::vector<Pt2<Q>> ring;
+  const int n = 3 + int(g() % 5);
+  const Pt2<Q> c = f.project(tri[0]);
+  for (int k = 0; k < n; ++k) {
+    const double t = 6.283185307179586 * (k + 0.3 * U(g) + 0.5) / n;
+    ring.push_back({c[0] + Q(long(std::lround(3.5 * std::cos(t))), 7), c[1] + Q(long(std::lround(3.5 * std::sin(t))), 7)});
+  }
+  ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+  if (ring.size() < 3 || ring.front() == ring.back()) return {};
+  Q a2 = 0;
+  for (std::size_t k = 0; k < ring.size(); ++k) a2 += cross2(ring[0], ring[k], ring[(k + 1) % ring.size()]);
+  if (a2 == 0) return {};
+  if (a2 < 0) std::reverse(ring.begin(), ring.end());
+  auto pf = std::make_shared<const PieceFrame>(f);
+  return {std::make_shared<const ExactPieceGeometry>(ExactPieceGeometry{pf, {ring}}), std::make_shared<const PieceBox>(x, invh)};
+}
+
+}  // namespace
+
+TEST_CASE("exact pieces: the double-double enclosure holds the exact ring kernel integral", "[reference][piece]") {
+  std::mt19937_64 g(99);
+  int checked = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const RandomPiece p = random_piece(g);
+    if (!p.geom) continue;
+    const PieceFrame& pf = *p.geom->plane;
+    const DDInterval k = ring_kernel_enclosure<DDInterval>(*p.geom, {pf.alpha_dd, pf.beta_dd, pf.gamma_dd}, p.box->x_dd,
+                                                           p.box->invh_dd, [](const Q& q) { return dd_interval(q); });
+    const Q exact = exact_ring_integral(p.geom->frame(), p.geom->rings, p.box->x, p.box->invh).kernel;
+    CAPTURE(trial, exact.get_d(), k.mid().hi, k.rad() * 1e30);
+    REQUIRE(holds(k, exact));
+    CHECK(k.rad() <= 1e-22 * (1 + std::fabs(exact.get_d())));  // far from the origin the lift cancels ~1e3
+    ++checked;
+  }
+  CHECK(checked > 250);
+}
+
+TEST_CASE("exact pieces: deferred and eager integrals round alike", "[reference][piece]") {
+  std::mt19937_64 g(5);
+  int checked = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const RandomPiece p = random_piece(g);
+    if (!p.geom) continue;
+    SqrtSum fd, ad, fe, ae;
+    integrate_rings_deferred(p.geom, p.box, fd, ad);
+    integrate_rings(p.geom->frame(), p.geom->rings, p.box->x, p.box->invh, fe, ae);
+    CAPTURE(trial);
+    for (int digits : {17, 30, 50}) CHECK(fd.to_decimal(digits) == fe.to_decimal(digits));
+    CHECK(fd.to_double() == fe.to_double());
+    CHECK(ad == ae);
+    CHECK(fd == fe);
+    ++checked;
+  }
+  CHECK(checked > 40);
+}
