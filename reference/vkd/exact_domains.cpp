@@ -652,8 +652,11 @@ struct ExactReference::Impl {
       }
       return true;
     };
-    for (std::size_t t : in_bbox(bb)) {
-      Receiver r;
+    const std::vector<std::size_t> ids = in_bbox(bb);
+    rs.reserve(ids.size());  // built in place: a Receiver is costly to move
+    for (std::size_t t : ids) {
+      if (!rs.empty() && !rs.back().plane) rs.pop_back();  // the last one was dropped (plane is set last, on the ones kept)
+      Receiver& r = rs.emplace_back();
       r.t = t;
       QTri tr = qtri(t);
       if (!r.frame.init(tr)) continue;  // degenerate triangle: zero area
@@ -705,8 +708,8 @@ struct ExactReference::Impl {
       for (int m = 0; m < 3; ++m) g.N[m] = r.frame.N[m].get_d(), g.A[m] = r.frame.A[m].get_d();
       for (const auto& q : r.ring3) g.ring3.push_back({q[0].get_d(), q[1].get_d(), q[2].get_d()});
       for (const auto& p : r.ring) g.ring.push_back({p[0].get_d(), p[1].get_d()});
-      rs.push_back(std::move(r));
     }
+    if (!rs.empty() && !rs.back().plane) rs.pop_back();
     return rs;
   }
 
