@@ -487,17 +487,40 @@ struct ExactReference::Impl {
         if (ids.empty() || ids.back() != id) ids.push_back(id);
       while (ids.size() > 1 && ids.front() == ids.back()) ids.pop_back();
       if (ids.size() < 3) continue;
-      EFT a2 = 0;
-      for (std::size_t k = 0; k < ids.size(); ++k) {
-        const EP2 &a = out.points[std::size_t(ids[k])], &b = out.points[std::size_t(ids[(k + 1) % ids.size()])];
-        a2 += a.x() * b.y() - a.y() * b.x();
+      // The orientation and the overlap with the cover: on the points' interval approximations
+      // (one upward-rounding scope) when those decide, else on the lazy exact numbers.
+      std::vector<IV2> shi;
+      for (int id : ids) {
+        const auto ap = CGAL::approx(out.points[std::size_t(id)]);
+        shi.push_back({ap.x(), ap.y()});
       }
-      const CGAL::Sign sa = CGAL::sign(a2);
+      CGAL::Sign sa = CGAL::ZERO;
+      std::optional<bool> overlaps;
+      if (r.filters) {
+        CGAL::Protect_FPU_rounding<true> upward;
+        IVU a2(0);
+        for (std::size_t k = 0; k < shi.size(); ++k) {
+          const IV2 &a = shi[k], &b = shi[(k + 1) % shi.size()];
+          a2 += a[0] * b[1] - a[1] * b[0];
+        }
+        sa = a2.inf() > 0 ? CGAL::POSITIVE : a2.sup() < 0 ? CGAL::NEGATIVE : CGAL::ZERO;
+        if (sa == CGAL::NEGATIVE) std::reverse(shi.begin(), shi.end());
+        if (sa != CGAL::ZERO) overlaps = overlap_with_area_iv(shi, cover_iv);
+      }
+      if (sa == CGAL::ZERO) {  // undecided (or the plain path): exactly
+        EFT a2 = 0;
+        for (std::size_t k = 0; k < ids.size(); ++k) {
+          const EP2 &a = out.points[std::size_t(ids[k])], &b = out.points[std::size_t(ids[(k + 1) % ids.size()])];
+          a2 += a.x() * b.y() - a.y() * b.x();
+        }
+        sa = CGAL::sign(a2);
+      }
       if (sa == CGAL::ZERO) continue;  // seen edge-on: no area
       if (sa == CGAL::NEGATIVE) std::reverse(ids.begin(), ids.end());
       std::vector<EP2> sh;
       for (int id : ids) sh.push_back(out.points[std::size_t(id)]);
-      if (!overlap_with_area(sh, cover)) continue;  // its shadow misses the receiver's cover
+      if (!overlaps) overlaps = overlap_with_area(sh, cover);
+      if (!*overlaps) continue;  // its shadow misses the receiver's cover
       out.any = true;
       // A convex shadow that contains every receiver vertex hides the whole receiver.
       bool covers = true;

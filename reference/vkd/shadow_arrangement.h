@@ -218,6 +218,40 @@ bool edge_separates(const std::vector<P>& A, const std::vector<P>& B, const Outs
   return false;
 }
 
+// A point as an interval pair (IVU: only inside a CGAL::Protect_FPU_rounding<true> scope).
+using IV2 = std::array<IVU, 2>;
+
+// overlap_with_area (below) on interval points that hold the exact ones: its exact answer when
+// every orientation it depends on is certain, else nullopt. Only inside an upward-rounding scope.
+std::optional<bool> overlap_with_area_iv(const std::vector<IV2>& P, const std::vector<IV2>& C) {
+  // Some edge line of A has all of B on its closed outer side: true, false, or unknown.
+  auto separates = [](const std::vector<IV2>& A, const std::vector<IV2>& B) -> std::optional<bool> {
+    bool unknown = false;
+    for (std::size_t e = 0; e < A.size(); ++e) {
+      const IV2 &a = A[e], &b = A[(e + 1) % A.size()];
+      int state = 1;  // 1: every point certainly out, 0: some point certainly in, 2: unknown
+      for (const IV2& p : B) {
+        const IVU o = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+        if (o.inf() > 0) {
+          state = 0;
+          break;
+        }
+        if (!(o.sup() <= 0)) state = 2;
+      }
+      if (state == 1) return true;
+      if (state == 2) unknown = true;
+    }
+    if (unknown) return std::nullopt;
+    return false;
+  };
+  const std::optional<bool> s1 = separates(P, C);
+  if (s1 == std::optional<bool>(true)) return false;
+  const std::optional<bool> s2 = separates(C, P);
+  if (s2 == std::optional<bool>(true)) return false;
+  if (s1 && s2) return true;
+  return std::nullopt;
+}
+
 // True when the convex counter-clockwise polygons P and C overlap with positive area: no edge line
 // of either one has the other entirely on its closed outer side.
 bool overlap_with_area(const std::vector<EP2>& P, const std::vector<EP2>& C) {
