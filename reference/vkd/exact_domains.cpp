@@ -179,8 +179,63 @@ struct ExactReference::Impl {
   // built once for both triangles sharing that edge, so that their common shadow edge cancels.
   // `carry`: occluders that hid a neighbouring receiver from v (the previous one of a block), tried
   // first; replaced by the few that hide this one when the guide finds them.
+  // The candidates of every pass from vd over the receivers rs[b, e) (a block): the triangles
+  // whose boxes may meet conv(vd, B) for a box B that holds the receivers' covers. Each pass's
+  // pyramid conv(vd, cover) lies inside it, so a triangle whose box certainly misses it (some
+  // plane of it excludes the box) certainly misses the pass's pyramid too and casts nothing there;
+  // each pass then keeps those whose boxes may meet its own pyramid (box_may_meet, the traversal's
+  // test), in place of its own traversal of the scene's tree.
+  std::vector<std::size_t> block_candidates(const std::vector<Receiver>& rs, std::size_t b, std::size_t e,
+                                            const Vec3& vd) const {
+    double lo[3], hi[3];
+    for (int m = 0; m < 3; ++m) lo[m] = HUGE_VAL, hi[m] = -HUGE_VAL;
+    for (std::size_t i = b; i < e; ++i)
+      for (const Q3& p : rs[i].cover3)
+        for (int m = 0; m < 3; ++m) lo[m] = std::min(lo[m], down(p[m])), hi[m] = std::max(hi[m], up(p[m]));
+    // conv(vd, B): the planes of B's faces that vd does not see, and the planes through vd and
+    // each edge between a face it sees and one it does not (vd inside or on B: B itself).
+    auto corner = [&](int m, int sm, int n, int sn, int c, int sc) {
+      Q3 q;
+      q[m] = sm ? hi[m] : lo[m], q[n] = sn ? hi[n] : lo[n], q[c] = sc ? hi[c] : lo[c];
+      return q;
+    };
+    auto sees = [&](int m, int sm) { return sm ? vd[m] > hi[m] : vd[m] < lo[m]; };
+    std::vector<Halfspace> hs;
+    for (int m = 0; m < 3; ++m)
+      for (int sm = 0; sm < 2; ++sm)
+        if (!sees(m, sm)) {
+          Q3 n{0, 0, 0};
+          n[m] = sm ? -1 : 1;
+          hs.emplace_back(n, corner(m, sm, (m + 1) % 3, 0, (m + 2) % 3, 0));
+        }
+    const Q3 v = q3(vd), centre{(Q(lo[0]) + hi[0]) / 2, (Q(lo[1]) + hi[1]) / 2, (Q(lo[2]) + hi[2]) / 2};
+    for (int m = 0; m < 3; ++m)
+      for (int n = m + 1; n < 3; ++n) {
+        const int c = 3 - m - n;
+        for (int sm = 0; sm < 2; ++sm)
+          for (int sn = 0; sn < 2; ++sn)
+            if (sees(m, sm) != sees(n, sn)) {  // a horizon edge: along axis c
+              const Q3 p0 = corner(m, sm, n, sn, c, 0), p1 = corner(m, sm, n, sn, c, 1);
+              Halfspace& h = hs.emplace_back(cross3(sub3(p0, v), sub3(p1, v)), v);
+              if (h.eval(centre) < 0) h.flip();
+            }
+      }
+    std::vector<const Halfspace*> planes;
+    for (const Halfspace& h : hs) planes.push_back(&h);
+    std::vector<std::size_t> out;
+    PolytopeTraversal<Primitive, TriIt> trav{
+        planes,
+        CGAL::Bbox_3(std::min(lo[0], vd[0]), std::min(lo[1], vd[1]), std::min(lo[2], vd[2]), std::max(hi[0], vd[0]),
+                     std::max(hi[1], vd[1]), std::max(hi[2], vd[2])),
+        tris.begin(), out};
+    tree.traversal(PolytopeQuery{}, trav);
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+  // `pool`: the block's candidates (block_candidates) to filter instead of traversing the tree.
   ShadowSet shadows(const Receiver& r, const Vec3& vd, const std::vector<std::size_t>* only = nullptr,
-                    std::vector<std::size_t>* carry = nullptr) const {
+                    std::vector<std::size_t>* carry = nullptr, const std::vector<std::size_t>* pool = nullptr) const {
     ShadowSet out;
     const Q3 v = q3(vd);
     const IK::Point_3 vk(vd[0], vd[1], vd[2]);
@@ -235,11 +290,14 @@ struct ExactReference::Impl {
       for (const auto& h : planes) all_planes.push_back(&h);
     }
     std::vector<std::size_t> cands;
+    const CGAL::Bbox_3 region(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
     if (only) {
       cands = *only;
+    } else if (pool && r.filters) {
+      for (std::size_t o : *pool)
+        if (box_may_meet(all_planes, region, tris[o].bbox())) cands.push_back(o);
     } else {
-      PolytopeTraversal<Primitive, TriIt> trav{all_planes, CGAL::Bbox_3(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]),
-                                               tris.begin(), cands};
+      PolytopeTraversal<Primitive, TriIt> trav{all_planes, region, tris.begin(), cands};
       tree.traversal(PolytopeQuery{}, trav);
       std::sort(cands.begin(), cands.end());
     }
@@ -868,14 +926,26 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
     std::vector<VisibleRegion> vr(ancestors.empty() || !opt.ancestors ? 0 : nr);  // D(y, x) on each, for the ancestors
     // Receivers in fixed blocks of consecutive scene order (neighbours, mostly), each block in
     // turn: what hid one is tried first on the next. The blocks do not depend on the thread count.
-    auto blocks = [nr](auto&& body) {
+    // A block's passes from one viewpoint share their candidates (block_candidates), found by one
+    // traversal when the first pass of the block asks for them.
+    struct Block {
+      std::size_t begin, end;
+      const Vec3& v;
+      std::vector<std::size_t> carry;
+      std::optional<std::vector<std::size_t>> pool;
+    };
+    auto blocks = [&](const Vec3& v, auto&& body) {
       tbb::parallel_for(std::size_t(0), (nr + kCarryBlock - 1) / kCarryBlock, [&](std::size_t b) {
-        std::vector<std::size_t> carry;
-        for (std::size_t i = b * kCarryBlock; i < std::min(nr, (b + 1) * kCarryBlock); ++i) body(i, carry);
+        Block blk{b * kCarryBlock, std::min(nr, (b + 1) * kCarryBlock), v, {}, {}};
+        for (std::size_t i = blk.begin; i < blk.end; ++i) body(i, blk);
       });
     };
-    blocks([&](std::size_t i, std::vector<std::size_t>& carry) {
-      sy[i] = impl_->shadows(rs[i], y, nullptr, &carry);
+    auto pass = [&](std::size_t i, Block& blk) {
+      if (!blk.pool) blk.pool = impl_->block_candidates(rs, blk.begin, blk.end, blk.v);
+      return impl_->shadows(rs[i], blk.v, nullptr, &blk.carry, &*blk.pool);
+    };
+    blocks(y, [&](std::size_t i, Block& blk) {
+      sy[i] = pass(i, blk);
       impl_->split_receiver(rs[i], {&sy[i]}, box.pieces, opt.keep_pieces, &dy[i], opt.hidden ? &dh[i] : nullptr, nullptr,
                             vr.empty() ? nullptr : &vr[i]);
     });
@@ -898,9 +968,9 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
         // V(y, x, a) on each receiver: what neither y's nor a's shadows cover.
         std::vector<Domain> da(nr);
         std::vector<char> shadowed(nr, 0);
-        blocks([&](std::size_t i, std::vector<std::size_t>& carry) {
+        blocks(a, [&](std::size_t i, Block& blk) {
           if (sy[i].hides_all || dy[i].area.is_zero()) return;  // y sees nothing of it
-          const ShadowSet sa = impl_->shadows(rs[i], a, nullptr, &carry);
+          const ShadowSet sa = pass(i, blk);
           shadowed[i] = sa.any;
           if (sa.hides_all) return;
           if (sa.no_edges()) da[i] = dy[i];  // a sees all of it: V(y, x, a) is D(y, x) there
