@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "fast/triangle_bvh.h"
 #include "vkd/closed_form_fast.h"
@@ -23,7 +24,7 @@ double ring_area(const std::vector<Vec3>& r) {
 // bounding box of conv(v, R).
 struct Pyramid {
   Vec3 n{0, 0, 0}, p0{0, 0, 0}, v{0, 0, 0}, lo{0, 0, 0}, hi{0, 0, 0};
-  double dv = 0;
+  double dv = 0, p0_norm = 0;  // p0_norm = |p0|
   std::vector<Vec3> side;
   double coplanar_tol = 0;  // ShadowOptions::coplanar_tol
 };
@@ -32,6 +33,7 @@ struct Pyramid {
 bool make_pyramid(const ClippedPiece& R, const Vec3& N, const Vec3& v, Pyramid& P) {
   P.v = v;
   P.p0 = R.ring3[0];
+  P.p0_norm = std::sqrt(dot(P.p0, P.p0));
   P.n = (1.0 / std::sqrt(dot(N, N))) * N;
   P.dv = dot(P.n, v - P.p0);
   if (P.dv < 0) P.n = -1.0 * P.n, P.dv = -P.dv;
@@ -54,20 +56,29 @@ bool make_pyramid(const ClippedPiece& R, const Vec3& N, const Vec3& v, Pyramid& 
 
 enum class Shadow { None, Polygon, Whole };
 
-// The shadow of the occluder T (local coordinates) on R seen from P.v, into `poly`.
-Shadow shadow_of(const Triangle& T, const Pyramid& P, std::vector<Vec3>& poly, std::vector<Vec3>& tmp) {
+// A candidate occluder in local coordinates, with what does not depend on the piece: its
+// vertices' norms and whether v lies in its plane (it then never blocks).
+struct Occluder {
+  Triangle T;
+  double norm[3];
+  bool v_in_plane;
+};
+
+// The shadow of the occluder O (local coordinates) on R seen from P.v, into `poly`.
+Shadow shadow_of(const Occluder& O, const Pyramid& P, std::vector<Vec3>& poly, std::vector<Vec3>& tmp) {
+  const Triangle& T = O.T;
   for (int m = 0; m < 3; ++m) {
     const double a = std::min({T[0][m], T[1][m], T[2][m]}), b = std::max({T[0][m], T[1][m], T[2][m]});
     if (b < P.lo[m] || a > P.hi[m]) return Shadow::None;
   }
-  if (dot(cross(T[1] - T[0], T[2] - T[0]), P.v - T[0]) == 0) return Shadow::None;  // v in its plane: never blocks
+  if (O.v_in_plane) return Shadow::None;
   double dmax = -HUGE_VAL;
   for (const auto& q : T) dmax = std::max(dmax, dot(P.n, q - P.p0));
   if (!(dmax > 0)) return Shadow::None;  // on or behind the receiver's plane
   if (P.coplanar_tol > 0) {  // in the receiver's plane within rounding: coplanar, never blocks
     bool on = true;
-    for (const auto& q : T)
-      on = on && std::fabs(dot(P.n, q - P.p0)) <= P.coplanar_tol * (std::sqrt(dot(q, q)) + std::sqrt(dot(P.p0, P.p0)));
+    for (int m = 0; m < 3; ++m)
+      on = on && std::fabs(dot(P.n, T[m] - P.p0)) <= P.coplanar_tol * (O.norm[m] + P.p0_norm);
     if (on) return Shadow::None;
   }
   for (const auto& m : P.side) {
@@ -90,23 +101,59 @@ Shadow shadow_of(const Triangle& T, const Pyramid& P, std::vector<Vec3>& poly, s
   return ring_area(poly) > 0 ? Shadow::Polygon : Shadow::None;
 }
 
-// The shadows of the candidates `cand` (scene indices) cast from view w on every piece, into `per`.
-// `limit`: more candidates than that make every piece not seen edge-on whole (mc-cv's budget).
-void cast_on_pieces(const FastScene& s, const std::vector<ClippedPiece>& pieces, const Vec3& x,
-                    const std::vector<Vec3>& views, std::size_t w, const std::vector<std::size_t>& cand,
-                    std::size_t limit, const ShadowOptions& opt, std::vector<PieceShadows>& per) {
+// The candidates (ascending scene indices) of view `view` for the pieces [b, e): with the BVH,
+// the triangles in conv(view, the pieces' box) (each pyramid of those pieces lies in it); without,
+// Embree's box query around conv(view, B(x)), at most `limit` (mc-cv's budget).
+std::vector<std::size_t> candidates(const FastScene& s, const std::vector<ClippedPiece>& pieces, std::size_t b,
+                                    std::size_t e, const KernelBox& k, const Vec3& x, const Vec3& view,
+                                    std::size_t limit, const ShadowOptions& opt) {
+  Vec3 lo = x - k.h, hi = x + k.h;
+  if (opt.bvh) {
+    lo = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+    for (std::size_t i = b; i < e; ++i)
+      for (const Vec3& q : pieces[i].ring3)
+        for (int m = 0; m < 3; ++m) lo[m] = std::min(lo[m], q[m] + x[m]), hi[m] = std::max(hi[m], q[m] + x[m]);
+    if (!(lo[0] <= hi[0])) return {};
+    for (int m = 0; m < 3; ++m) {  // the local -> scene rounding, and then some
+      const double pad = 1e-12 * (std::fabs(x[m]) + (hi[m] - lo[m]) + 1);
+      lo[m] -= pad, hi[m] += pad;
+    }
+  }
+  Vec3 blo = lo, bhi = hi;  // the bounding box of conv(view, box)
+  for (int m = 0; m < 3; ++m) blo[m] = std::min(blo[m], view[m]), bhi[m] = std::max(bhi[m], view[m]);
+  if (opt.bvh) return opt.bvh->in_polytope(view_hull(view, lo, hi), blo, bhi);
+  return s.rays.box_candidates(blo, bhi, limit);
+}
+
+// The shadows cast from view w on every piece, into `per`. With the BVH, the pieces go in blocks
+// of kBlock (their order), each block with its own candidates; without, all with one candidate
+// list, of which more than `limit` make every piece not seen edge-on whole (mc-cv's budget).
+void cast_on_pieces(const FastScene& s, const std::vector<ClippedPiece>& pieces, const KernelBox& k, const Vec3& x,
+                    const std::vector<Vec3>& views, std::size_t w, std::size_t limit, const ShadowOptions& opt,
+                    std::vector<PieceShadows>& per) {
+  constexpr std::size_t kBlock = 16;
   const Vec3& view = views[w];
   const Vec3 v = view - x;
-  std::vector<Triangle> local;
-  if (cand.size() <= limit)
-    for (std::size_t t : cand) {
-      const Triangle& T = s.triangles[t];
-      local.push_back({T[0] - x, T[1] - x, T[2] - x});
-    }
+  std::vector<std::size_t> cand;
+  std::vector<Occluder> local;
+  auto load = [&](std::size_t b, std::size_t e) {
+    cand = candidates(s, pieces, b, e, k, x, view, limit, opt);
+    local.clear();
+    if (cand.size() <= limit)
+      for (std::size_t t : cand) {
+        const Triangle& T = s.triangles[t];
+        Occluder& O = local.emplace_back();
+        O.T = {T[0] - x, T[1] - x, T[2] - x};
+        for (int m = 0; m < 3; ++m) O.norm[m] = std::sqrt(dot(O.T[m], O.T[m]));
+        O.v_in_plane = dot(cross(O.T[1] - O.T[0], O.T[2] - O.T[0]), v - O.T[0]) == 0;
+      }
+  };
+  if (!opt.bvh) load(0, pieces.size());
   std::vector<Vec3> poly, tmp;
   Pyramid P;
   P.coplanar_tol = opt.coplanar_tol;
   for (std::size_t i = 0; i < pieces.size(); ++i) {
+    if (opt.bvh && i % kBlock == 0) load(i, std::min(pieces.size(), i + kBlock));
     if (per[i].whole) continue;
     const Triangle& RT = s.triangles[pieces[i].triangle];
     const Vec3 N = cross(RT[1] - RT[0], RT[2] - RT[0]);
@@ -138,19 +185,9 @@ std::vector<PieceShadows> piece_shadows(const FastScene& s, const std::vector<Cl
   const std::size_t np = pieces.size();
   std::vector<PieceShadows> per(np);
   for (std::size_t w = 0; w < views.size(); ++w) {
-    const Vec3& view = views[w];
-    Vec3 lo = x - k.h, hi = x + k.h;  // then the bounding box of conv(v, B(x))
-    for (int m = 0; m < 3; ++m) lo[m] = std::min(lo[m], view[m]), hi[m] = std::max(hi[m], view[m]);
-    std::vector<std::size_t> cand;
-    std::size_t limit = 0;
-    if (opt.bvh) {  // the view's shadow volume conv(v, B(x)), no budget
-      cand = opt.bvh->in_polytope(view_hull(view, x - k.h, x + k.h), lo, hi);
-      limit = cand.size();
-    } else {
-      limit = std::min(opt.budget, opt.max_pairs / std::max<std::size_t>(1, np));
-      cand = s.rays.box_candidates(lo, hi, limit);
-    }
-    cast_on_pieces(s, pieces, x, views, w, cand, limit, opt, per);
+    const std::size_t limit = opt.bvh ? std::numeric_limits<std::size_t>::max()  // no budget
+                                      : std::min(opt.budget, opt.max_pairs / std::max<std::size_t>(1, np));
+    cast_on_pieces(s, pieces, k, x, views, w, limit, opt, per);
   }
   for (auto& p : per)
     if (p.whole) p.rings.clear(), p.view.clear();
@@ -193,7 +230,9 @@ bool shadow_overlay(const ClippedPiece& piece, const PieceShadows& sh, std::vect
   out.assign(1, ShadowFragment{piece.ring, {}});
   std::vector<Box2> box{bounds(piece.ring)};
   std::vector<std::vector<Pt2<double>>> outside;
+  std::size_t open = 1;  // fragments not hidden from view 0 (the only ones split, with stop_at_view0)
   for (std::size_t r = 0; r < sh.rings.size(); ++r) {
+    if (stop_at_view0 && open == 0) break;  // every fragment is hidden from view 0: nothing changes
     std::vector<Pt2<double>> S;
     for (const auto& q : sh.rings[r]) S.push_back(piece.frame.project(q));
     S = convex_hull(std::move(S));  // rounded projections of a convex polygon may not be convex
@@ -221,6 +260,10 @@ bool shadow_overlay(const ClippedPiece& piece, const PieceShadows& sh, std::vect
       if (inside.size() < 3 || !(ring_area2(inside) > 0)) continue;
       if (out.size() + outside.size() > budget) return false;
       std::vector<std::uint32_t> v = out[i].views;
+      if (v.empty() || v[0] != 0) {  // i was open: its outside parts stay open, its inside closes if w is view 0
+        open += outside.size();
+        if (w == 0) --open;
+      }
       for (auto& o : outside) {
         box.push_back(bounds(o));
         out.push_back({std::move(o), v});
