@@ -422,10 +422,10 @@ struct ExactReference::Impl {
     // A guide in double precision (decides nothing), on the survivors (a candidate the filters
     // dropped casts no shadow with area on the cover; one survivor alone is settled by the exact
     // loop's single-shadow test): when their shadows seem to cover the receiver, the few that seem
-    // to do it are tried first, by the exact cover check (no
-    // point constructed) or, if that gives up, by their exact shadows' arrangement. If they leave
-    // no part of the receiver visible, no part is visible from v at all (the visible part only
-    // shrinks as shadows are added), and the other candidates are never projected.
+    // to do it are tried first, by the exact cover check (no point constructed) or, if that gives
+    // up, by their exact shadows' arrangement. If they leave no part of the receiver visible, no
+    // part is visible from v at all (the visible part only shrinks as shadows are added), and the
+    // other candidates are never projected.
     if (!only && r.filters && cands.size() >= kGuideMinCandidates && live.size() >= 2) {
       std::vector<std::size_t> live_ids;
       for (const Live& c : live) live_ids.push_back(c.o);

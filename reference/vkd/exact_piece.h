@@ -25,9 +25,7 @@ using PieceInterval = MpfrInterval<192>;  // the deferred kernel integrals' refi
 /// bounds the truncation of lo (less than one ulp of lo, <= 2^-52 |lo|).
 inline DDInterval dd_interval(const mpq_class& q) {
   const double hi = q.get_d();
-  if (mpz_sizeinbase(q.get_num_mpz_t(), 2) <= 53 && mpz_popcount(q.get_den_mpz_t()) == 1 &&
-      mpz_sizeinbase(q.get_den_mpz_t(), 2) <= 1000)
-    return DDInterval(hi);  // q is this double (as rational_interval.h decides)
+  if (is_double(q)) return DDInterval(hi);
   const mpq_class rest = q - hi;
   const double lo = rest.get_d();
   return DDInterval::around(DD::fast_two_sum(hi, lo), std::fabs(lo) * 0x1p-52 + 0x1p-1000);

@@ -8,6 +8,8 @@
 
 #include <cmath>
 
+#include "vkd/exact_number.h"  // is_double
+
 namespace vkd {
 
 /// [q, q] when q is a double (numerator of at most 53 bits over a power of two within the double
@@ -15,9 +17,7 @@ namespace vkd {
 /// ulp of q (mpq_get_d truncates). Valid in any rounding mode.
 inline CGAL::Interval_nt<false> rational_interval(const mpq_class& q) {
   const double d = q.get_d();
-  if (mpz_sizeinbase(q.get_num_mpz_t(), 2) <= 53 && mpz_popcount(q.get_den_mpz_t()) == 1 &&
-      mpz_sizeinbase(q.get_den_mpz_t(), 2) <= 1000)
-    return CGAL::Interval_nt<false>(d);
+  if (is_double(q)) return CGAL::Interval_nt<false>(d);
   return CGAL::Interval_nt<false>(std::nextafter(d, -HUGE_VAL), std::nextafter(d, HUGE_VAL));
 }
 

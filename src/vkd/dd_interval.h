@@ -27,7 +27,7 @@ class DDInterval {
   DDInterval() = default;
   DDInterval(double v) : m_(v) {}  // NOLINT: exact
   DDInterval(int v) : m_(v) {}     // NOLINT: exact
-  DDInterval(long v) : m_(v) {}    // NOLINT: exact for |v| < 2^106
+  DDInterval(long v) : m_(v) {}    // NOLINT: exact (a 64-bit integer is hi + lo)
   /// m +- r, for r >= 0 that bounds the distance of the value from m.
   static DDInterval around(const DD& m, double r) {
     DDInterval x;

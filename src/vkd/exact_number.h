@@ -43,6 +43,13 @@ class DeferredRational {
   mutable mpq_class value_;
 };
 
+/// Whether q is exactly a double: a numerator of at most 53 bits over a power of two within the
+/// double range (every input double, and zero).
+inline bool is_double(const mpq_class& q) {
+  return mpz_sizeinbase(q.get_num_mpz_t(), 2) <= 53 && mpz_popcount(q.get_den_mpz_t()) == 1 &&
+         mpz_sizeinbase(q.get_den_mpz_t(), 2) <= 1000;
+}
+
 /// |v| of a rational vector v as  scale sqrt(radicand):  the reduced integer radicand (small
 /// square factors removed) and the rational scale that SqrtSum::add_times_norm would compute for
 /// v, once, for a plane normal shared by many pieces. radicand is 0 when v = 0.
