@@ -78,8 +78,7 @@ struct Receiver {
   std::vector<Halfspace> base;  // the receiver plane's half-spaces N . (q - A) >= 0 and <= 0
   std::vector<IVU3> cover3_iv;  // cover3 and its centroid as intervals (the pyramid's planes)
   IVU3 cover_centroid_iv;
-  std::vector<std::array<IVU, 2>> cover_iv;  // the cover, N and A as intervals (the passes' filters)
-  IVU3 Ni, Ai;
+  std::vector<std::array<IVU, 2>> cover_iv;  // the cover as intervals (the passes' filters)
   GuideReceiver guide;  // the receiver rounded to double, for the guide of each pass (cover_guess.h)
   Domain whole;         // the ring integrated once: the full domain's part, and any view's when it sees all or none of it
 };
@@ -310,11 +309,11 @@ struct ExactReference::Impl {
     // The candidates' interval filters run unprotected (IVU) under upward-rounding scopes that
     // hold no CGAL predicate and no plain double arithmetic (exact_rational.h).
     const std::vector<std::array<IVU, 2>>& cover_iv = r.cover_iv;
-    const IVU3 &Ni = r.Ni, &Ai = r.Ai;
+    const Halfspace& side_of_plane = r.base[0];  // s(q) = N . (q - A), in intervals: eval_up
     IVU svi;
     {
       CGAL::Protect_FPU_rounding<true> upward;
-      svi = Ni[0] * (IVU(vd[0]) - Ai[0]) + Ni[1] * (IVU(vd[1]) - Ai[1]) + Ni[2] * (IVU(vd[2]) - Ai[2]);
+      svi = side_of_plane.eval_up(vd);
     }
     // Every candidate through the certified filters and the exact orientations first; the
     // survivors (their shadows may meet the cover with area) go to the guide and to the exact
@@ -367,7 +366,7 @@ struct ExactReference::Impl {
         CGAL::Protect_FPU_rounding<true> upward;
         IVU si[3];
         for (int k = 0; k < 3; ++k) {
-          si[k] = Ni[0] * (IVU(od[k][0]) - Ai[0]) + Ni[1] * (IVU(od[k][1]) - Ai[1]) + Ni[2] * (IVU(od[k][2]) - Ai[2]);
+          si[k] = side_of_plane.eval_up(od[k]);
           if (os[k] == vside) {
             const IVU d = (svi - si[k]) * IVU(double(sside));
             certain_below = certain_below && d.inf() > 0;
@@ -782,7 +781,6 @@ struct ExactReference::Impl {
       for (int m = 0; m < 3; ++m) r.cover_centroid_iv[m] = ivu(r.cover_centroid[m]);
       r.base.emplace_back(r.frame.N, r.frame.A);
       r.base.emplace_back(Q3{-r.frame.N[0], -r.frame.N[1], -r.frame.N[2]}, r.frame.A);
-      for (std::size_t m = 0; m < 3; ++m) r.Ni[m] = ivu(r.frame.N[m]), r.Ai[m] = ivu(r.frame.A[m]);
       GuideReceiver& g = r.guide;
       g.triangle = t;
       g.i = r.frame.i, g.j = r.frame.j;
