@@ -125,6 +125,7 @@ target_compile_definitions(vkd PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 enable_testing()
 add_executable(vkd_tests
   tests/src/polygon_integral_test.cpp
+  tests/src/plane_frame_test.cpp
   tests/src/closed_form_fast_test.cpp
   tests/src/scene_io_test.cpp
   tests/src/case_digest_test.cpp

@@ -724,14 +724,8 @@ struct ExactReference::Impl {
       lo_d[m][0] = down(lo[m]), lo_d[m][1] = up(lo[m]);
       hi_d[m][0] = down(hi[m]), hi_d[m][1] = up(hi[m]);
     }
-    auto inside = [&](const Vec3& p) {
-      for (int m = 0; m < 3; ++m) {
-        const bool above_lo = p[m] > lo_d[m][1] || (p[m] >= lo_d[m][0] && Q(p[m]) >= lo[m]);
-        const bool below_hi = p[m] < hi_d[m][0] || (p[m] <= hi_d[m][1] && Q(p[m]) <= hi[m]);
-        if (!above_lo || !below_hi) return false;
-      }
-      return true;
-    };
+    auto above_lo = [&](const Vec3& p, int m) { return p[m] > lo_d[m][1] || (p[m] >= lo_d[m][0] && Q(p[m]) >= lo[m]); };
+    auto below_hi = [&](const Vec3& p, int m) { return p[m] < hi_d[m][0] || (p[m] <= hi_d[m][1] && Q(p[m]) <= hi[m]); };
     const std::vector<std::size_t> ids = in_bbox(bb);
     rs.reserve(ids.size());  // built in place: a Receiver is costly to move
     for (std::size_t t : ids) {
@@ -745,8 +739,16 @@ struct ExactReference::Impl {
       // A triangle inside the closed box is its own clipped ring: the six half-planes keep every
       // vertex and cut nothing, and a non-degenerate triangle has no repeated or collinear vertex
       // in its frame (the projection along the largest |N_k| is a bijection of its plane).
-      const bool whole = inside(td[0]) && inside(td[1]) && inside(td[2]);
-      QRing ring = whole ? tri_ring : simplify_ring(r.frame.clip_to_box(tri_ring, lo, hi));
+      // keeps[m][s]: every vertex (so the whole triangle) is on the inner side of the box's plane
+      // of axis m, side s, which therefore cuts nothing (skipped by the clip).
+      std::array<std::array<bool, 2>, 3> keeps;
+      bool whole = true;
+      for (int m = 0; m < 3; ++m) {
+        keeps[m][0] = above_lo(td[0], m) && above_lo(td[1], m) && above_lo(td[2], m);
+        keeps[m][1] = below_hi(td[0], m) && below_hi(td[1], m) && below_hi(td[2], m);
+        whole = whole && keeps[m][0] && keeps[m][1];
+      }
+      QRing ring = whole ? tri_ring : simplify_ring(r.frame.clip_to_box(tri_ring, lo, hi, keeps));
       if (ring.empty() || (!whole && ring_area2(ring) == 0)) continue;
       // (!whole: some vertex lies outside the box, so the clipped ring is not the triangle's.)
       QRing cover;

@@ -51,20 +51,33 @@ struct PlaneFrame {
     if (N[k] < T(0)) std::swap(r[1], r[2]);
     return r;
   }
-  /// The half-planes (c0 p_i + c1 p_j + c2 >= 0) of the box lo <= p <= hi, in this frame.
+  /// The half-plane (c0 p_i + c1 p_j + c2 >= 0) of the box lo <= p <= hi in this frame that bounds
+  /// axis m on side s (0: p_m >= lo_m, 1: p_m <= hi_m).
+  std::array<T, 3> box_halfplane(int m, int s, const std::array<T, 3>& lo, const std::array<T, 3>& hi) const {
+    if (m == k) return s == 0 ? std::array<T, 3>{alpha, beta, gamma - lo[k]} : std::array<T, 3>{-alpha, -beta, hi[k] - gamma};
+    const T one(m == i ? 1 : 0), other(m == j ? 1 : 0);
+    return s == 0 ? std::array<T, 3>{one, other, -lo[m]} : std::array<T, 3>{-one, -other, hi[m]};
+  }
+  /// The half-planes of the box lo <= p <= hi in this frame: axes i, j, k, each lower then upper.
   std::vector<std::array<T, 3>> box_halfplanes(const std::array<T, 3>& lo, const std::array<T, 3>& hi) const {
-    return {{T(1), T(0), -lo[i]}, {T(-1), T(0), hi[i]}, {T(0), T(1), -lo[j]},
-            {T(0), T(-1), hi[j]}, {alpha, beta, gamma - lo[k]}, {-alpha, -beta, hi[k] - gamma}};
+    std::vector<std::array<T, 3>> out;
+    for (int m : {i, j, k})
+      for (int s = 0; s < 2; ++s) out.push_back(box_halfplane(m, s, lo, hi));
+    return out;
   }
   /// The part of the polygon `ring` (projection coordinates, e.g. ccw_ring()) inside the box
   /// lo <= p <= hi: clipped by the box's six half-planes in this frame (Sutherland-Hodgman);
   /// fewer than 3 points when nothing of it is left. The one box clip of the exact, double-double
-  /// and double paths.
-  std::vector<Pt2<T>> clip_to_box(std::vector<Pt2<T>> ring, const std::array<T, 3>& lo, const std::array<T, 3>& hi) const {
-    for (const auto& hp : box_halfplanes(lo, hi)) {
-      ring = clip_halfplane(ring, hp);
-      if (ring.size() < 3) break;
-    }
+  /// and double paths. `keeps[m][s]`: the caller knows that the half-plane of axis m, side s
+  /// (box_halfplane) holds the whole ring, so that clipping by it would change nothing: skipped.
+  std::vector<Pt2<T>> clip_to_box(std::vector<Pt2<T>> ring, const std::array<T, 3>& lo, const std::array<T, 3>& hi,
+                                  const std::array<std::array<bool, 2>, 3>& keeps = {}) const {
+    for (int m : {i, j, k})
+      for (int s = 0; s < 2; ++s) {
+        if (keeps[m][s]) continue;
+        ring = clip_halfplane(ring, box_halfplane(m, s, lo, hi));
+        if (ring.size() < 3) return ring;
+      }
     return ring;
   }
 };
