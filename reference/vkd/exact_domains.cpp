@@ -18,6 +18,7 @@
 #include <chrono>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <cmath>
 
 #include "vkd/candidate_traversal.h"   // the AABB tree and its polytope traversal
@@ -473,10 +474,16 @@ struct ExactReference::Impl {
       return it->second;
     };
     const EFT sve = side_cached(vd);
-    // The point of the segment (a, b) in the plane s = 0, given s(a) != s(b): (b s(a) - a s(b)) / (s(a) - s(b)).
-    auto on_plane = [&](const Vec3& a, const EFT& sa, const Vec3& b, const EFT& sb) {
-      const EFT den = sa - sb;
-      return EP2((EFT(b[fi]) * sa - EFT(a[fi]) * sb) / den, (EFT(b[fj]) * sa - EFT(a[fj]) * sb) / den);
+    // The point of the line (a, b) in the receiver plane, given s(a) != s(b) (decided exactly by
+    // the caller, so the line meets the plane in one point): one lazy construction (CGAL's
+    // line-plane intersection) whose exact value is computed in one go when some predicate or the
+    // integration asks for it, rather than a tree of lazy numbers, each evaluated on its own.
+    const EK::Plane_3 plane_e(EK::Point_3(Ae[0], Ae[1], Ae[2]), EK::Vector_3(Ne[0], Ne[1], Ne[2]));
+    auto on_plane = [&](const Vec3& a, const Vec3& b) {
+      const auto hit = CGAL::intersection(EK::Line_3(EK::Point_3(a[0], a[1], a[2]), EK::Point_3(b[0], b[1], b[2])), plane_e);
+      const EK::Point_3* p = hit ? boost::get<EK::Point_3>(&*hit) : nullptr;
+      if (!p) throw std::logic_error("exact reference: a line whose ends are at different levels of a plane does not cross it");
+      return EP2(p->cartesian(fi), p->cartesian(fj));
     };
 
     for (const Live& c : live) {
@@ -499,7 +506,7 @@ struct ExactReference::Impl {
             else if (os[k] == vside)
               // Central projection from v: p = v + (q - v) s(v) / (s(v) - s(q)), s(q) < s(v): the
               // point of the line (v, q) in the plane.
-              id = out.point(on_plane(vd, sve, od[k], side_cached(od[k])));
+              id = out.point(on_plane(vd, od[k]));
             it = vertex_id.emplace(od[k], id).first;
           }
           vid[k] = it->second;
@@ -515,7 +522,7 @@ struct ExactReference::Impl {
             const std::pair<Vec3, Vec3> pr = P < R ? std::make_pair(P, R) : std::make_pair(R, P);
             auto it = cut_id.find(pr);
             if (it == cut_id.end()) {
-              EP2 c = on_plane(pr.first, side_cached(pr.first), pr.second, side_cached(pr.second));
+              EP2 c = on_plane(pr.first, pr.second);
               it = cut_id.emplace(pr, out.point(std::move(c), pr)).first;
             }
             poly.push_back(it->second);
@@ -678,7 +685,10 @@ struct ExactReference::Impl {
       while (++c != first);
       e = simplify_ring(e, [](const EP2& a, const EP2& b, const EP2& p) { return CGAL::collinear(a, b, p); });
       QRing q;
-      for (const EP2& p : e) q.push_back({Q(CGAL::exact(p.x())), Q(CGAL::exact(p.y()))});
+      for (const EP2& p : e) {  // the point's exact value (p.x() would be a new lazy number to evaluate)
+        const auto& pe = CGAL::exact(p);
+        q.push_back({Q(pe.x()), Q(pe.y())});
+      }
       return q;
     };
     if (region) {
