@@ -131,7 +131,7 @@ std::vector<std::size_t> candidates(const FastScene& s, const std::vector<Clippe
 void cast_on_pieces(const FastScene& s, const std::vector<ClippedPiece>& pieces, const KernelBox& k, const Vec3& x,
                     const std::vector<Vec3>& views, std::size_t w, std::size_t limit, const ShadowOptions& opt,
                     std::vector<PieceShadows>& per) {
-  constexpr std::size_t kBlock = 16;
+  constexpr std::size_t kBlock = 64;
   const Vec3& view = views[w];
   const Vec3 v = view - x;
   std::vector<std::size_t> cand;
@@ -239,8 +239,7 @@ bool shadow_overlay(const ClippedPiece& piece, const PieceShadows& sh, std::vect
     drop_short_edges(S);
     if (S.size() < 3) continue;
     // Within the piece: exact shadows are, rounded ones (thin pieces' side planes) may not be.
-    outside.clear();
-    S = split_convex(S, piece.ring, outside);
+    S = clip_convex(S, piece.ring);
     drop_short_edges(S);
     if (S.size() < 3 || !(ring_area2(S) > 0)) continue;
     const Box2 bs = bounds(S);

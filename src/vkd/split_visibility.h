@@ -117,6 +117,28 @@ std::vector<Pt2<T>> split_convex(const std::vector<Pt2<T>>& p, const std::vector
   return rest;
 }
 
+/// The part of the convex polygon p inside the convex ccw polygon s: what split_convex returns,
+/// by the very same operations, without building the pieces outside.
+template <class T>
+std::vector<Pt2<T>> clip_convex(const std::vector<Pt2<T>>& p, const std::vector<Pt2<T>>& s) {
+  std::vector<Pt2<T>> rest = p;
+  for (std::size_t e = 0; e < s.size() && rest.size() >= 3; ++e) {
+    const Pt2<T>& a = s[e];
+    const Pt2<T>& b = s[(e + 1) % s.size()];
+    const std::array<T, 3> in = {-(b[1] - a[1]), b[0] - a[0], (b[1] - a[1]) * a[0] - (b[0] - a[0]) * a[1]};
+    bool all_in = true, all_out = true;
+    for (const auto& q : rest) {
+      const T f = in[0] * q[0] + in[1] * q[1] + in[2];
+      all_in = all_in && f >= T(0);
+      all_out = all_out && f < T(0);
+    }
+    if (all_in) continue;
+    if (all_out) return {};
+    rest = clip_halfplane(rest, in);
+  }
+  return rest;
+}
+
 template <class T>
 class SplitVisibility {
  public:

@@ -95,3 +95,44 @@ TEST_CASE("splitting in double agrees with the reference on benign cases", "[spl
     }
   }
 }
+
+TEST_CASE("clip_convex is split_convex's inside part, in rationals and in double", "[split]") {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::uniform_int_distribution<int> G(-4, 4);  // grid points: vertices on the other's edge lines too
+  auto random_convex = [&](bool grid) {
+    std::vector<Pt2<double>> pts;
+    for (int k = 0; k < 7; ++k) pts.push_back(grid ? Pt2<double>{G(rng) / 4.0, G(rng) / 4.0} : Pt2<double>{U(rng), U(rng)});
+    return convex_hull(std::move(pts));
+  };
+  int cut = 0, empty = 0;
+  for (int it = 0; it < 500; ++it) {
+    const bool grid = it % 2 == 0;
+    const std::vector<Pt2<double>> p = random_convex(grid);
+    std::vector<Pt2<double>> s = random_convex(grid);
+    const double dx = G(rng) / 2.0, dy = G(rng) / 2.0;  // apart, touching or overlapping
+    for (auto& a : s) a = {a[0] + dx, a[1] + dy};
+    if (p.size() < 3 || s.size() < 3) continue;
+    CAPTURE(it, grid);
+    std::vector<std::vector<Pt2<double>>> outside;
+    const std::vector<Pt2<double>> in = split_convex(p, s, outside);
+    REQUIRE(clip_convex(p, s) == in);
+    // The same in rationals, and the inside part's area is the area of p minus its outside pieces.
+    auto q = [](const std::vector<Pt2<double>>& r) {
+      std::vector<Pt2<mpq_class>> o;
+      for (const auto& a : r) o.push_back({mpq_class(a[0]), mpq_class(a[1])});
+      return o;
+    };
+    std::vector<std::vector<Pt2<mpq_class>>> outq;
+    const std::vector<Pt2<mpq_class>> inq = split_convex(q(p), q(s), outq);
+    const std::vector<Pt2<mpq_class>> cq = clip_convex(q(p), q(s));
+    REQUIRE(cq == inq);
+    mpq_class rest = ring_area2(q(p));
+    for (const auto& o : outq) rest -= ring_area2(o);
+    REQUIRE((cq.size() >= 3 ? ring_area2(cq) : mpq_class(0)) == rest);
+    if (cq.size() >= 3 && outq.size() > 0) ++cut;
+    if (cq.size() < 3) ++empty;
+  }
+  REQUIRE(cut > 50);  // both outcomes exercised
+  REQUIRE(empty > 20);
+}
