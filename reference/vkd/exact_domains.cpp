@@ -136,8 +136,8 @@ struct ExactReference::Impl {
     SqrtSum F, A;
     const PlaneFrame<Q>& f = plane->frame;
     auto geom = std::make_shared<const ExactPieceGeometry>(ExactPieceGeometry{plane, rings});
-    // The closed form (exact_piece.h): the area exactly, the kernel integral as a certified
-    // enclosure that becomes exact only where a rounding needs it.
+    // The closed form (exact_piece.h): the area and the kernel integral as certified enclosures
+    // that become exact only where a rounding or a comparison needs them.
     if (deferred) integrate_rings_deferred(geom, box, F, A);
     else integrate_rings(f, rings, box->x, box->invh, F, A);
     d.factor.add(F);

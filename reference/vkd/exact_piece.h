@@ -102,10 +102,10 @@ inline void integrate_rings(const PlaneFrame<mpq_class>& f, const std::vector<st
 /// The ring kernel integral of a piece (exact_ring_integral's, without the area) as an
 /// enclosure in the interval type I: its inputs converted by `conv` (mpq -> I, outward), the plane
 /// and box data taken from `lift` (alpha, beta, gamma) and `xb`, `hb` (x and invh) as I.
-template <class I, class Conv>
-I ring_kernel_enclosure(const ExactPieceGeometry& g, const std::array<I, 3>& lift, const std::array<I, 3>& xb,
-                        const std::array<I, 3>& hb, const Conv& conv) {
-  const PlaneFrame<mpq_class>& f = g.frame();
+/// The same on the piece's rings already converted to I (`rings`, as g.rings).
+template <class I>
+I ring_kernel_enclosure_of(const PlaneFrame<mpq_class>& f, const std::vector<std::vector<Pt2<I>>>& rings,
+                           const std::array<I, 3>& lift, const std::array<I, 3>& xb, const std::array<I, 3>& hb) {
   auto to_u = [&](const Pt2<I>& p) {
     std::array<I, 3> P;
     P[f.i] = p[0];
@@ -114,51 +114,76 @@ I ring_kernel_enclosure(const ExactPieceGeometry& g, const std::array<I, 3>& lif
     return std::array<I, 3>{(P[0] - xb[0]) * hb[0], (P[1] - xb[1]) * hb[1], (P[2] - xb[2]) * hb[2]};
   };
   RingIntegral<I> ri;
-  const Pt2<I> oi{conv(g.rings[0][0][0]), conv(g.rings[0][0][1])};
-  std::vector<Pt2<I>> ring;
-  for (const auto& r : g.rings) {
-    ring.clear();
-    ring.reserve(r.size());
-    for (const auto& p : r) ring.push_back({conv(p[0]), conv(p[1])});
-    add_ring(ri, ring, oi, to_u);
-  }
+  for (const auto& r : rings) add_ring(ri, r, rings[0][0], to_u);
   return ri.kernel;
+}
+
+/// The piece's rings converted to I by `conv`.
+template <class I, class Conv>
+std::vector<std::vector<Pt2<I>>> convert_rings(const ExactPieceGeometry& g, const Conv& conv) {
+  std::vector<std::vector<Pt2<I>>> out(g.rings.size());
+  for (std::size_t r = 0; r < g.rings.size(); ++r) {
+    out[r].reserve(g.rings[r].size());
+    for (const auto& p : g.rings[r]) out[r].push_back({conv(p[0]), conv(p[1])});
+  }
+  return out;
+}
+
+template <class I, class Conv>
+I ring_kernel_enclosure(const ExactPieceGeometry& g, const std::array<I, 3>& lift, const std::array<I, 3>& xb,
+                        const std::array<I, 3>& hb, const Conv& conv) {
+  return ring_kernel_enclosure_of<I>(g.frame(), convert_rings<I>(g, conv), lift, xb, hb);
+}
+
+/// Twice the area of a piece's rings in projection coordinates (fan from the outer ring's first
+/// vertex, holes clockwise), in the number type of the rings: exact for rationals, an enclosure for
+/// intervals.
+template <class T>
+T rings_area2(const std::vector<std::vector<Pt2<T>>>& rings) {
+  T a2(0);
+  const Pt2<T>& o = rings[0][0];
+  for (const auto& r : rings)
+    for (std::size_t e = 0; e < r.size() && r.size() >= 3; ++e) a2 = a2 + cross2(o, r[e], r[(e + 1) % r.size()]);
+  return a2;
+}
+
+/// The DD enclosure m +- r as two MPFR numbers lo <= hi at DeferredRational's refine precision,
+/// rounded outward (m.hi is exact there); `scale` (a power of two) multiplies both exactly.
+inline void dd_to_mpfr(const DDInterval& v, mpfr_t lo, mpfr_t hi, double scale = 1) {
+  mpfr_init2(lo, DeferredRational::kRefinePrecision);
+  mpfr_init2(hi, DeferredRational::kRefinePrecision);
+  const DD& m = v.mid();
+  mpfr_set_d(lo, m.hi, MPFR_RNDD);
+  mpfr_add_d(lo, lo, m.lo, MPFR_RNDD);
+  mpfr_sub_d(lo, lo, v.rad(), MPFR_RNDD);
+  mpfr_set_d(hi, m.hi, MPFR_RNDU);
+  mpfr_add_d(hi, hi, m.lo, MPFR_RNDU);
+  mpfr_add_d(hi, hi, v.rad(), MPFR_RNDU);
+  mpfr_mul_d(lo, lo, scale, MPFR_RNDD);
+  mpfr_mul_d(hi, hi, scale, MPFR_RNDU);
 }
 
 /// The same as integrate_rings, with the kernel integral deferred: the closed form is evaluated
 /// now in certified double-double arithmetic (dd_interval.h) on the exact vertices, an enclosure
 /// of the exact value (relative width ~1e-30); if a rounding needs more, in outward-rounded MPFR
 /// interval arithmetic (192 bits); and exactly (as integrate_rings does) only if that does not
-/// decide either, or a comparison needs it (exact_number.h). The area is exact at once (it is
-/// cheap). `geom` and `box` are shared by the deferred computations.
+/// decide either, or a comparison needs it (exact_number.h). The area likewise: its double-double
+/// enclosure now, exactly (rings_area2 in rationals) on demand; exactly at once when the enclosure
+/// does not show it positive. `geom` and `box` are shared by the deferred computations.
 inline void integrate_rings_deferred(std::shared_ptr<const ExactPieceGeometry> geom, std::shared_ptr<const PieceBox> box,
                                      SqrtSum& factor, SqrtSum& area) {
   using Q = mpq_class;
   const PieceFrame& pf = *geom->plane;
   const auto& rings = geom->rings;
   if (rings.empty() || rings[0].empty()) return;
-  // Exact area: sum of the fan determinants / 2.
-  Q ar = 0;
-  const Pt2<Q> o = rings[0][0];
-  for (const auto& r : rings)
-    for (std::size_t e = 0; e < r.size() && r.size() >= 3; ++e) ar += cross2(o, r[e], r[(e + 1) % r.size()]);
-  ar /= 2;
+  const std::vector<std::vector<Pt2<DDInterval>>> dd = convert_rings<DDInterval>(*geom, [](const Q& q) { return dd_interval(q); });
   // F = kernel_coef x K x |N| with K the deferred number below (finish_piece's formula); the area
-  // ar x inv_nk x |N|.
-  const DDInterval K = ring_kernel_enclosure<DDInterval>(*geom, {pf.alpha_dd, pf.beta_dd, pf.gamma_dd}, box->x_dd,
-                                                         box->invh_dd, [](const Q& q) { return dd_interval(q); });
+  // (A2 / 2) x inv_nk x |N|.
+  const DDInterval K = ring_kernel_enclosure_of<DDInterval>(pf.frame, dd, {pf.alpha_dd, pf.beta_dd, pf.gamma_dd},
+                                                            box->x_dd, box->invh_dd);
   if (!(K == DDInterval(0))) {
-    // The enclosure m +- r in 192-bit MPFR, rounded outward (m.hi is exact there).
     mpfr_t lo, hi;
-    mpfr_init2(lo, DeferredRational::kRefinePrecision);
-    mpfr_init2(hi, DeferredRational::kRefinePrecision);
-    const DD& m = K.mid();
-    mpfr_set_d(lo, m.hi, MPFR_RNDD);
-    mpfr_add_d(lo, lo, m.lo, MPFR_RNDD);
-    mpfr_sub_d(lo, lo, K.rad(), MPFR_RNDD);
-    mpfr_set_d(hi, m.hi, MPFR_RNDU);
-    mpfr_add_d(hi, hi, m.lo, MPFR_RNDU);
-    mpfr_add_d(hi, hi, K.rad(), MPFR_RNDU);
+    dd_to_mpfr(K, lo, hi);
     auto refine = [geom, box](mpfr_ptr rlo, mpfr_ptr rhi) {
       const PlaneFrame<Q>& f = geom->frame();
       const PieceInterval k = ring_kernel_enclosure<PieceInterval>(
@@ -174,8 +199,21 @@ inline void integrate_rings_deferred(std::shared_ptr<const ExactPieceGeometry> g
     mpfr_clear(hi);
     factor.add_times_norm(pf.kernel_coef, std::move(c), pf.norm);
   }
-  const Q area_coef = ar * pf.inv_nk;
-  if (area_coef > 0) area.add_times_norm(area_coef, pf.norm);
+  const DDInterval A2 = rings_area2(dd);
+  if (A2.certainly_positive()) {  // certainly positive: deferred (enclosure of A2 / 2, halved exactly)
+    mpfr_t lo, hi;
+    dd_to_mpfr(A2, lo, hi, 0.5);
+    auto c = std::make_shared<const DeferredRational>(lo, hi, [geom] {
+      Q a = rings_area2(geom->rings);
+      return Q(a / 2);
+    });
+    mpfr_clear(lo);
+    mpfr_clear(hi);
+    area.add_times_norm(pf.inv_nk, std::move(c), pf.norm);
+  } else {  // exactly, at once
+    const Q area_coef = rings_area2(rings) / 2 * pf.inv_nk;
+    if (area_coef > 0) area.add_times_norm(area_coef, pf.norm);
+  }
 }
 
 }  // namespace vkd

@@ -38,6 +38,10 @@ class DDInterval {
   const DD& mid() const { return m_; }
   double rad() const { return r_; }
 
+  /// Every value within the enclosure is > 0: m.hi > 0 and r < m.hi / 2, since the midpoint
+  /// hi + lo is at least hi (1 - 2^-53) for a normalized double-double.
+  bool certainly_positive() const { return m_.hi > 0 && r_ < 0.5 * m_.hi; }
+
   /// Exactly zero (midpoint 0, radius 0): sums and products with it are exact.
   bool is_exact_zero() const { return m_.hi == 0 && m_.lo == 0 && r_ == 0; }
 

@@ -83,11 +83,44 @@ TEST_CASE("exact pieces: deferred and eager integrals round alike", "[reference]
     integrate_rings_deferred(p.geom, p.box, fd, ad);
     integrate_rings(p.geom->frame(), p.geom->rings, p.box->x, p.box->invh, fe, ae);
     CAPTURE(trial);
-    for (int digits : {17, 30, 50}) CHECK(fd.to_decimal(digits) == fe.to_decimal(digits));
+    for (int digits : {17, 30, 50}) {
+      CHECK(fd.to_decimal(digits) == fe.to_decimal(digits));
+      CHECK(ad.to_decimal(digits) == ae.to_decimal(digits));  // the area deferred, before == makes it exact
+    }
     CHECK(fd.to_double() == fe.to_double());
+    CHECK(ad.to_double() == ae.to_double());
     CHECK(ad == ae);
     CHECK(fd == fe);
     ++checked;
   }
   CHECK(checked > 40);
+}
+
+TEST_CASE("exact pieces: the double-double enclosure holds the exact area, holes included", "[reference][piece]") {
+  std::mt19937_64 g(17);
+  int checked = 0, positive = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const RandomPiece p = random_piece(g);
+    if (!p.geom) continue;
+    ExactPieceGeometry geom = *p.geom;
+    if (trial % 2) {  // a hole: the outer ring shrunk by 1/3 towards its first vertex... and reversed (clockwise)
+      std::vector<Pt2<Q>> hole;
+      const Pt2<Q>& o = geom.rings[0][0];
+      const Pt2<Q> c{(o[0] + geom.rings[0][1][0] + geom.rings[0][2][0]) / 3, (o[1] + geom.rings[0][1][1] + geom.rings[0][2][1]) / 3};
+      for (const auto& q : geom.rings[0]) hole.push_back({c[0] + (q[0] - c[0]) / 3, c[1] + (q[1] - c[1]) / 3});
+      std::reverse(hole.begin(), hole.end());
+      geom.rings.push_back(hole);
+    }
+    const DDInterval a2 = rings_area2(convert_rings<DDInterval>(geom, [](const Q& q) { return dd_interval(q); }));
+    const Q exact = rings_area2(geom.rings);
+    CAPTURE(trial, exact.get_d(), a2.mid().hi, a2.rad());
+    REQUIRE(holds(a2, exact));
+    // The same area by the closed form's own ring integral (add_ring), holes included.
+    REQUIRE(exact == 2 * exact_ring_integral(geom.frame(), geom.rings, p.box->x, p.box->invh).area);
+    REQUIRE(exact > 0);
+    positive += a2.certainly_positive();
+    ++checked;
+  }
+  CHECK(checked > 250);
+  CHECK(positive == checked);  // areas of order 1 with radii ~1e-25: each one certain
 }

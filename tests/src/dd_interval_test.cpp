@@ -100,3 +100,26 @@ TEST_CASE("DDInterval: exact zeros stay exact, and an inexact divisor is refused
   CHECK_THROWS(a / (a / DDInterval(3)));
   CHECK_THROWS(a / z);
 }
+
+TEST_CASE("DDInterval: certainly_positive only when every value of the enclosure is positive", "[dd_interval]") {
+  std::mt19937_64 g(23);
+  std::uniform_real_distribution<double> U(-1, 1);
+  int yes = 0, no = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double hi = std::ldexp(U(g), int(g() % 60) - 30);
+    const double lo = std::ldexp(U(g), std::ilogb(hi == 0 ? 1.0 : hi) - 54);  // |lo| <= ulp(hi) / 2
+    const vkd::DD m = vkd::DD::fast_two_sum(hi, lo);
+    const double r = std::fabs(hi) * std::ldexp(std::fabs(U(g)), 1 - int(g() % 4));  // radii up to 2 |hi|
+    const vkd::DDInterval x = vkd::DDInterval::around(m, r);
+    const mpq_class low = mpq_class(m.hi) + mpq_class(m.lo) - mpq_class(r);
+    CAPTURE(trial, hi, lo, r);
+    if (x.certainly_positive()) {
+      REQUIRE(low > 0);
+      ++yes;
+    } else {
+      ++no;
+    }
+  }
+  CHECK(yes > 2000);
+  CHECK(no > 2000);
+}
