@@ -87,7 +87,7 @@ std::vector<ClippedPiece> box_polygons(const FastScene& s, const KernelBox& k, c
       if (std::fabs(N[m]) > std::fabs(N[kk])) kk = m;
     if (N[kk] == 0) continue;  // degenerate: no plane, no area
     // the ring of the double-double path: ccw in the frame, from the first vertex, clipped by
-    // the same planes in the same order (PlaneFrame::box_halfplanes)
+    // the same planes in the same order (PlaneFrame::clip_to_box)
     a.n = 3;
     a.p[0] = l[0];
     a.p[1] = N[kk] < 0 ? l[2] : l[1];

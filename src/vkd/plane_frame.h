@@ -58,18 +58,12 @@ struct PlaneFrame {
     const T one(m == i ? 1 : 0), other(m == j ? 1 : 0);
     return s == 0 ? std::array<T, 3>{one, other, -lo[m]} : std::array<T, 3>{-one, -other, hi[m]};
   }
-  /// The half-planes of the box lo <= p <= hi in this frame: axes i, j, k, each lower then upper.
-  std::vector<std::array<T, 3>> box_halfplanes(const std::array<T, 3>& lo, const std::array<T, 3>& hi) const {
-    std::vector<std::array<T, 3>> out;
-    for (int m : {i, j, k})
-      for (int s = 0; s < 2; ++s) out.push_back(box_halfplane(m, s, lo, hi));
-    return out;
-  }
   /// The part of the polygon `ring` (projection coordinates, e.g. ccw_ring()) inside the box
   /// lo <= p <= hi: clipped by the box's six half-planes in this frame (Sutherland-Hodgman);
-  /// fewer than 3 points when nothing of it is left. The one box clip of the exact, double-double
-  /// and double paths. `keeps[m][s]`: the caller knows that the half-plane of axis m, side s
-  /// (box_halfplane) holds the whole ring, so that clipping by it would change nothing: skipped.
+  /// fewer than 3 points when nothing of it is left; the planes of axes i, j, k in turn, each lower
+  /// then upper. The one box clip of the exact, double-double and double paths. `keeps[m][s]`: the
+  /// caller knows that the half-plane of axis m, side s (box_halfplane) holds the whole ring, so
+  /// that clipping by it would change nothing: skipped.
   std::vector<Pt2<T>> clip_to_box(std::vector<Pt2<T>> ring, const std::array<T, 3>& lo, const std::array<T, 3>& hi,
                                   const std::array<std::array<bool, 2>, 3>& keeps = {}) const {
     for (int m : {i, j, k})

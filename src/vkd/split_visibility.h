@@ -87,12 +87,12 @@ std::vector<Pt2<T>> convex_hull(std::vector<Pt2<T>> p) {
   return h;
 }
 
-/// Splits the convex polygon p along the edges of the convex ccw polygon s: the convex pieces of
-/// p outside s (positive area) are appended to `outside`, and p's part inside s is returned
-/// (fewer than 3 vertices when p and s do not overlap).
+namespace detail {
+// split_convex, with `outside` optional: null builds nothing outside, by the same operations on
+// the inside part.
 template <class T>
-std::vector<Pt2<T>> split_convex(const std::vector<Pt2<T>>& p, const std::vector<Pt2<T>>& s,
-                                 std::vector<std::vector<Pt2<T>>>& outside) {
+std::vector<Pt2<T>> split_convex_into(const std::vector<Pt2<T>>& p, const std::vector<Pt2<T>>& s,
+                                      std::vector<std::vector<Pt2<T>>>* outside) {
   std::vector<Pt2<T>> rest = p;
   for (std::size_t e = 0; e < s.size() && rest.size() >= 3; ++e) {
     const Pt2<T>& a = s[e];
@@ -107,36 +107,33 @@ std::vector<Pt2<T>> split_convex(const std::vector<Pt2<T>>& p, const std::vector
     }
     if (all_in) continue;
     if (all_out) {
-      if (ring_area2(rest) > T(0)) outside.push_back(std::move(rest));
+      if (outside && ring_area2(rest) > T(0)) outside->push_back(std::move(rest));
       return {};
     }
-    std::vector<Pt2<T>> out = clip_halfplane(rest, {-in[0], -in[1], -in[2]});
-    if (out.size() >= 3 && ring_area2(out) > T(0)) outside.push_back(std::move(out));
+    if (outside) {
+      std::vector<Pt2<T>> out = clip_halfplane(rest, {-in[0], -in[1], -in[2]});
+      if (out.size() >= 3 && ring_area2(out) > T(0)) outside->push_back(std::move(out));
+    }
     rest = clip_halfplane(rest, in);
   }
   return rest;
+}
+}  // namespace detail
+
+/// Splits the convex polygon p along the edges of the convex ccw polygon s: the convex pieces of
+/// p outside s (positive area) are appended to `outside`, and p's part inside s is returned
+/// (fewer than 3 vertices when p and s do not overlap).
+template <class T>
+std::vector<Pt2<T>> split_convex(const std::vector<Pt2<T>>& p, const std::vector<Pt2<T>>& s,
+                                 std::vector<std::vector<Pt2<T>>>& outside) {
+  return detail::split_convex_into(p, s, &outside);
 }
 
 /// The part of the convex polygon p inside the convex ccw polygon s: what split_convex returns,
 /// by the very same operations, without building the pieces outside.
 template <class T>
 std::vector<Pt2<T>> clip_convex(const std::vector<Pt2<T>>& p, const std::vector<Pt2<T>>& s) {
-  std::vector<Pt2<T>> rest = p;
-  for (std::size_t e = 0; e < s.size() && rest.size() >= 3; ++e) {
-    const Pt2<T>& a = s[e];
-    const Pt2<T>& b = s[(e + 1) % s.size()];
-    const std::array<T, 3> in = {-(b[1] - a[1]), b[0] - a[0], (b[1] - a[1]) * a[0] - (b[0] - a[0]) * a[1]};
-    bool all_in = true, all_out = true;
-    for (const auto& q : rest) {
-      const T f = in[0] * q[0] + in[1] * q[1] + in[2];
-      all_in = all_in && f >= T(0);
-      all_out = all_out && f < T(0);
-    }
-    if (all_in) continue;
-    if (all_out) return {};
-    rest = clip_halfplane(rest, in);
-  }
-  return rest;
+  return detail::split_convex_into<T>(p, s, nullptr);
 }
 
 template <class T>
