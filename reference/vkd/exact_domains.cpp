@@ -479,8 +479,10 @@ struct ExactReference::Impl {
     // line-plane intersection) whose exact value is computed in one go when some predicate or the
     // integration asks for it, rather than a tree of lazy numbers, each evaluated on its own.
     const EK::Plane_3 plane_e(EK::Point_3(Ae[0], Ae[1], Ae[2]), EK::Vector_3(Ne[0], Ne[1], Ne[2]));
-    auto on_plane = [&](const Vec3& a, const Vec3& b) {
-      const auto hit = CGAL::intersection(EK::Line_3(EK::Point_3(a[0], a[1], a[2]), EK::Point_3(b[0], b[1], b[2])), plane_e);
+    auto ep3 = [](const Vec3& q) { return EK::Point_3(q[0], q[1], q[2]); };
+    const EK::Point_3 ve = ep3(vd);  // v, once for all its projections
+    auto on_plane = [&](const EK::Point_3& a, const Vec3& b) {
+      const auto hit = CGAL::intersection(EK::Line_3(a, ep3(b)), plane_e);
       const EK::Point_3* p = hit ? boost::get<EK::Point_3>(&*hit) : nullptr;
       if (!p) throw std::logic_error("exact reference: a line whose ends are at different levels of a plane does not cross it");
       return EP2(p->cartesian(fi), p->cartesian(fj));
@@ -506,7 +508,7 @@ struct ExactReference::Impl {
             else if (os[k] == vside)
               // Central projection from v: p = v + (q - v) s(v) / (s(v) - s(q)), s(q) < s(v): the
               // point of the line (v, q) in the plane.
-              id = out.point(on_plane(vd, od[k]));
+              id = out.point(on_plane(ve, od[k]));
             it = vertex_id.emplace(od[k], id).first;
           }
           vid[k] = it->second;
@@ -522,7 +524,7 @@ struct ExactReference::Impl {
             const std::pair<Vec3, Vec3> pr = P < R ? std::make_pair(P, R) : std::make_pair(R, P);
             auto it = cut_id.find(pr);
             if (it == cut_id.end()) {
-              EP2 c = on_plane(pr.first, pr.second);
+              EP2 c = on_plane(ep3(pr.first), pr.second);
               it = cut_id.emplace(pr, out.point(std::move(c), pr)).first;
             }
             poly.push_back(it->second);

@@ -100,9 +100,9 @@ inline void integrate_rings(const PlaneFrame<mpq_class>& f, const std::vector<st
 }
 
 /// The ring kernel integral of a piece (exact_ring_integral's, without the area) as an
-/// enclosure in the interval type I: its inputs converted by `conv` (mpq -> I, outward), the plane
-/// and box data taken from `lift` (alpha, beta, gamma) and `xb`, `hb` (x and invh) as I.
-/// The same on the piece's rings already converted to I (`rings`, as g.rings).
+/// enclosure in the interval type I, from its rings `rings` (f's projection coordinates) already
+/// converted to I (convert_rings), the plane and box data taken from `lift` (alpha, beta, gamma)
+/// and `xb`, `hb` (x and invh) as I.
 template <class I>
 I ring_kernel_enclosure_of(const PlaneFrame<mpq_class>& f, const std::vector<std::vector<Pt2<I>>>& rings,
                            const std::array<I, 3>& lift, const std::array<I, 3>& xb, const std::array<I, 3>& hb) {
@@ -129,6 +129,7 @@ std::vector<std::vector<Pt2<I>>> convert_rings(const ExactPieceGeometry& g, cons
   return out;
 }
 
+/// The same for the piece g, its rings converted by `conv` (mpq -> I, outward).
 template <class I, class Conv>
 I ring_kernel_enclosure(const ExactPieceGeometry& g, const std::array<I, 3>& lift, const std::array<I, 3>& xb,
                         const std::array<I, 3>& hb, const Conv& conv) {

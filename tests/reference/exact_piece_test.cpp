@@ -103,7 +103,7 @@ TEST_CASE("exact pieces: the double-double enclosure holds the exact area, holes
     const RandomPiece p = random_piece(g);
     if (!p.geom) continue;
     ExactPieceGeometry geom = *p.geom;
-    if (trial % 2) {  // a hole: the outer ring shrunk by 1/3 towards its first vertex... and reversed (clockwise)
+    if (trial % 2) {  // a hole: the outer ring shrunk by 1/3 towards the centroid of its first three vertices, reversed (clockwise)
       std::vector<Pt2<Q>> hole;
       const Pt2<Q>& o = geom.rings[0][0];
       const Pt2<Q> c{(o[0] + geom.rings[0][1][0] + geom.rings[0][2][0]) / 3, (o[1] + geom.rings[0][1][1] + geom.rings[0][2][1]) / 3};

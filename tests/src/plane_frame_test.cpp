@@ -5,6 +5,8 @@
 
 #include <random>
 
+#include "vkd/split_visibility.h"  // ring_area2
+
 using namespace vkd;
 using Q = mpq_class;
 using Q3 = std::array<Q, 3>;
@@ -30,13 +32,6 @@ std::vector<Q3> clip3_box(std::vector<Q3> poly, const Q3& lo, const Q3& hi) {
       poly = out;
     }
   return poly;
-}
-
-// Twice the signed area of a ring in projection coordinates.
-Q area2(const std::vector<Pt2<Q>>& r) {
-  Q s = 0;
-  for (std::size_t a = 0; a < r.size(); ++a) s += r[a][0] * r[(a + 1) % r.size()][1] - r[a][1] * r[(a + 1) % r.size()][0];
-  return s;
 }
 
 }  // namespace
@@ -73,11 +68,11 @@ TEST_CASE("box clip: skipped planes that hold the triangle change nothing; areas
     // The projected 3-D clip has the same area (projection coordinates; zero when nothing is left).
     std::vector<Pt2<Q>> proj;
     for (const Q3& p : clip3_box({tri[0], tri[1], tri[2]}, lo, hi)) proj.push_back(f.project(p));
-    const Q a3 = proj.size() >= 3 ? Q(abs(area2(proj))) : Q(0);
-    const Q a2 = all.size() >= 3 ? area2(all) : Q(0);
+    const Q a3 = proj.size() >= 3 ? Q(abs(ring_area2(proj))) : Q(0);
+    const Q a2 = all.size() >= 3 ? ring_area2(all) : Q(0);
     REQUIRE(a2 >= 0);
     REQUIRE(a2 == a3);
-    if (a2 > 0 && a2 < abs(area2(ring))) ++cut;
+    if (a2 > 0 && a2 < abs(ring_area2(ring))) ++cut;
     // Every vertex of the clip lies in the box once lifted.
     for (const auto& q : a2 > 0 ? all : std::vector<Pt2<Q>>{}) {
       const Q3 p = f.lift(q);
