@@ -68,7 +68,7 @@ vkd_library(src/vkd SOURCES
   PRIVATE OpenMeshCore OpenSSL::Crypto)
 
 # --- exact reference: the only code that names a CGAL kernel -------------------------------
-vkd_library(reference/vkd SOURCES exact_domains.cpp exact_cells.cpp cover_guess.cpp cover_check.cpp
+vkd_library(reference/vkd SOURCES exact_domains.cpp exact_cells.cpp cover_guess.cpp cover_check.cpp winding_arrangement.cpp
   PUBLIC vkd_core PRIVATE CGAL::CGAL TBB::tbb)
 target_compile_definitions(vkd_reference PRIVATE CGAL_USE_GMPXX=1)
 
@@ -141,6 +141,7 @@ add_executable(vkd_tests
   tests/reference/filtered_exact_test.cpp
   tests/reference/cover_guess_test.cpp
   tests/reference/cover_check_test.cpp
+  tests/reference/winding_arrangement_test.cpp
   tests/src/io/vtk_domains_test.cpp
   tests/fast/estimator_test.cpp
   tests/fast/shadow_regions_test.cpp

@@ -1,7 +1,8 @@
 // The exact reference: the query (receivers, the visibility of one receiver from a set of
 // viewpoints, the gathering of domains). Every predicate is decided exactly: on exact rationals
-// (mpq_class), by CGAL's filtered exact predicates on the double inputs, or on lazy exact points
-// (Epeck); vkd's own floating-point filters (exact_rational.h, candidate_traversal.h, the
+// (mpq_class), by CGAL's filtered exact predicates on the double inputs, on lazy exact points
+// (Epeck), or by the shadow arrangement's interval-then-rational predicates on identified points
+// (winding_arrangement.h); vkd's own floating-point filters (exact_rational.h, candidate_traversal.h, the
 // interval prefilter in shadows(), the interval stage of cover_check.cpp, whose signs fall back
 // to rationals) only skip work that they prove unnecessary, and the kernel
 // integrals' MPFR enclosures (exact_piece.h) are made exact wherever they do not decide a
@@ -628,12 +629,9 @@ struct ExactReference::Impl {
       if (vis) append(*vis, r.whole);
       return true;
     }
-    std::vector<ArrCurve> curves;
+    std::vector<WCurve> curves;
     std::map<ShadowSet::Key, EP2> canon;  // one object per viewpoint-independent point across the sets
-    auto receiver_edge = [&](const EP2& a, const EP2& b) {  // the receiver's inside on its left
-      const int d = CGAL::compare_xy(a, b) == CGAL::SMALLER ? 1 : -1;
-      curves.emplace_back(SharedEndpointTraits::X_monotone_curve_2(a, b), Winding{0, d});
-    };
+    auto receiver_edge = [&](const EP2& a, const EP2& b) { curves.push_back({a, b, Winding{0, 1}}); };  // inside on its left
     if (within) {
       canon = within->canon;
       for (const auto& e : within->edges) receiver_edge(e.first, e.second);
@@ -643,54 +641,19 @@ struct ExactReference::Impl {
       for (std::size_t k = 0; k < ring.size(); ++k) receiver_edge(ring[k], ring[(k + 1) % ring.size()]);
     }
     for (const ShadowSet* s : sets) s->curves(curves, canon);
-    Arrangement arr;
-    CGAL::insert(arr, curves.begin(), curves.end());
+    WindingFaces arr;
+    winding_faces(curves, arr);
     if (r.work) {
       ++r.work->arrangements;
-      r.work->curves += curves.size();
-      r.work->edges += arr.number_of_edges();
+      r.work->curves += arr.curves;
+      r.work->edges += arr.edges;
     }
-    // Winding numbers by a breadth-first walk from the unbounded face (winding 0, 0).
-    std::vector<Arrangement::Face_handle> queue{arr.unbounded_face()};
-    arr.unbounded_face()->data().region = Region::Outside;
-    auto visit = [&](Arrangement::Face_handle f, Arrangement::Ccb_halfedge_circulator c) {
-      const auto first = c;
-      do {
-        Arrangement::Face_handle g = c->twin()->face();
-        if (g->data().region == Region::Unset) {
-          const Winding& w = c->curve().data();
-          const int sgn_dir = c->direction() == CGAL::ARR_LEFT_TO_RIGHT ? -1 : 1;
-          FaceLabel& L = g->data();
-          L.shadow = f->data().shadow + sgn_dir * w.shadow;
-          L.receiver = f->data().receiver + sgn_dir * w.receiver;
-          L.region = L.receiver == 0 ? Region::Outside : (L.shadow == 0 ? Region::Visible : Region::Hidden);
-          queue.push_back(g);
-        }
-      } while (++c != first);
-    };
-    for (std::size_t qi = 0; qi < queue.size(); ++qi) {
-      Arrangement::Face_handle f = queue[qi];
-      for (auto c = f->outer_ccbs_begin(); c != f->outer_ccbs_end(); ++c) visit(f, *c);
-      for (auto c = f->inner_ccbs_begin(); c != f->inner_ccbs_end(); ++c) visit(f, *c);
-    }
-    // Remove the edges between faces of one region, so that each face is one whole piece.
-    std::vector<Arrangement::Halfedge_handle> merge;
-    for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e)
-      if (e->face()->data().region == e->twin()->face()->data().region) merge.push_back(e);
-    for (auto e : merge) arr.remove_edge(e);
-    // A face's ring, simplified first on the lazy points (filtered exact predicates: a vertex that
-    // is dropped is never evaluated exactly), then in exact rationals.
-    auto ring_of = [](Arrangement::Ccb_halfedge_const_circulator c) {
-      std::vector<EP2> e;
-      const auto first = c;
-      do e.push_back(c->source()->point());
-      while (++c != first);
-      e = simplify_ring(e, [](const EP2& a, const EP2& b, const EP2& p) { return CGAL::collinear(a, b, p); });
+    WindingContext& pts = arr.points;
+    // A face's ring without its collinear vertices (decided exactly; a dropped vertex that no
+    // predicate needed exactly is never evaluated), in exact rationals.
+    auto ring_of = [&](const std::vector<int>& ids) {
       QRing q;
-      for (const EP2& p : e) {  // the point's exact value (p.x() would be a new lazy number to evaluate)
-        const auto& pe = CGAL::exact(p);
-        q.push_back({Q(pe.x()), Q(pe.y())});
-      }
+      for (int i : simplify_ring(ids, [&](int a, int b, int c) { return pts.collinear(a, b, c); })) q.push_back(pts.exact(i));
       return q;
     };
     if (region) {
@@ -698,26 +661,23 @@ struct ExactReference::Impl {
       region->canon = std::move(canon);
     }
     bool visible = false;
-    for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
-      const Region g = f->data().region;
-      if (f->is_unbounded()) continue;
+    for (const WindingFace& f : arr.faces) {
+      const Region g = f.region;
       visible = visible || g == Region::Visible;
-      if (region && g == Region::Visible) {  // the face lies on the left of each of its halfedges
-        auto add = [&](Arrangement::Ccb_halfedge_circulator c) {
-          const auto first = c;
-          do region->edges.emplace_back(c->source()->point(), c->target()->point());
-          while (++c != first);
+      if (region && g == Region::Visible) {  // the face lies on the left of each of its edges
+        auto add = [&](const std::vector<int>& ids) {
+          for (std::size_t k = 0; k < ids.size(); ++k) region->edges.emplace_back(pts.object(ids[k]), pts.object(ids[(k + 1) % ids.size()]));
         };
-        for (auto c = f->outer_ccbs_begin(); c != f->outer_ccbs_end(); ++c) add(*c);
-        for (auto c = f->inner_ccbs_begin(); c != f->inner_ccbs_end(); ++c) add(*c);
+        for (const auto& c : f.outer) add(c);
+        for (const auto& c : f.holes) add(c);
       }
       Domain* d = g == Region::Visible ? vis : g == Region::Hidden ? hid : nullptr;
       if (!d) continue;
       std::vector<QRing> rings;
-      for (auto c = f->outer_ccbs_begin(); c != f->outer_ccbs_end(); ++c) rings.push_back(ring_of(*c));
+      for (const auto& c : f.outer) rings.push_back(ring_of(c));
       if (rings.empty() || rings[0].empty()) continue;
-      for (auto c = f->inner_ccbs_begin(); c != f->inner_ccbs_end(); ++c) {
-        QRing h = ring_of(*c);
+      for (const auto& c : f.holes) {
+        QRing h = ring_of(c);
         if (!h.empty()) rings.push_back(std::move(h));
       }
       integrate(r.plane, rings, box, r.t, keep, *d, r.filters);

@@ -1,0 +1,400 @@
+// The arrangement of winding curves (winding_arrangement.h): CGAL's sweep on vkd's segment traits
+// over identified points, each predicate decided on intervals and, when they do not decide it, on
+// exact rationals. Nothing here rounds: exact values are rationals throughout.
+#include "vkd/winding_arrangement.h"
+
+#include <CGAL/Arr_extended_dcel.h>
+#include <CGAL/Arrangement_2.h>
+#include <CGAL/FPU.h>
+#include <CGAL/Uncertain.h>
+
+#include <algorithm>
+
+#include "vkd/rational_interval.h"
+
+namespace vkd::exact_detail {
+
+namespace {
+
+CGAL::Comparison_result sign_of(int s) { return s < 0 ? CGAL::SMALLER : s > 0 ? CGAL::LARGER : CGAL::EQUAL; }
+
+// The order of two intervals when they decide it (one wholly below the other, or both the same
+// single value), else nullopt. Comparisons of bounds do not depend on the rounding mode.
+std::optional<CGAL::Comparison_result> certain_compare(const IVU& a, const IVU& b) {
+  if (a.sup() < b.inf()) return CGAL::SMALLER;
+  if (a.inf() > b.sup()) return CGAL::LARGER;
+  if (a.inf() == a.sup() && b.inf() == b.sup() && a.inf() == b.inf()) return CGAL::EQUAL;
+  return std::nullopt;
+}
+// The sign of an interval when it decides it ([0, 0] is exactly zero: the interval holds the value).
+std::optional<int> certain_sign(const IVU& a) {
+  if (a.inf() > 0) return 1;
+  if (a.sup() < 0) return -1;
+  if (a.inf() == 0 && a.sup() == 0) return 0;
+  return std::nullopt;
+}
+
+}  // namespace
+
+int WindingContext::id_of(const EP2& p) {
+  const CGAL::Handle::Id_type key = static_cast<const CGAL::Handle&>(p).id();  // the representation: one per object
+  auto it = by_object_.find(key);
+  if (it != by_object_.end()) return it->second;
+  const int id = int(points_.size());
+  const auto& a = CGAL::approx(p);
+  points_.push_back({a.x(), a.y(), id});
+  objects_.emplace_back(p);
+  crossing_of_.push_back({-1, -1});
+  exact_.emplace_back();
+  by_object_.emplace(key, id);
+  return id;
+}
+
+std::vector<WindingContext::Curve> WindingContext::add(const std::vector<WCurve>& in) {
+  std::vector<Curve> out;
+  out.reserve(in.size());
+  for (const WCurve& c : in) {
+    Point a = points_[std::size_t(id_of(c.a))];
+    Point b = points_[std::size_t(id_of(c.b))];
+    const CGAL::Comparison_result k = compare_xy(a, b);
+    if (k == CGAL::EQUAL) continue;
+    Winding w = c.w;
+    if (k == CGAL::LARGER) {
+      std::swap(a, b);
+      w = {-w.shadow, -w.receiver};
+    }
+    const int s = int(seg_ends_.size());
+    seg_ends_.push_back({a.id, b.id});
+    seg_vertical_.push_back(compare_x(a, b) == CGAL::EQUAL);
+    out.push_back({a, b, s, w});
+  }
+  return out;
+}
+
+const QP2& WindingContext::exact_nearest(int id) {
+  std::optional<QP2>& e = exact_[std::size_t(id)];
+  if (e) return *e;
+  ++exact_count_;
+  const std::array<int, 2> cr = crossing_of_[std::size_t(id)];
+  if (cr[0] < 0) {
+    const auto& pe = CGAL::exact(*objects_[std::size_t(id)]);
+    e = QP2{mpq_class(pe.x()), mpq_class(pe.y())};
+    return *e;
+  }
+  // The crossing of the supporting lines a0 + u (a1 - a0) and b0 + v (b1 - b0) (not parallel).
+  const std::array<int, 2> s = seg_ends_[std::size_t(cr[0])], t = seg_ends_[std::size_t(cr[1])];
+  const QP2 a0 = exact_nearest(s[0]), a1 = exact_nearest(s[1]), b0 = exact_nearest(t[0]), b1 = exact_nearest(t[1]);
+  const mpq_class dax = a1[0] - a0[0], day = a1[1] - a0[1], dbx = b1[0] - b0[0], dby = b1[1] - b0[1];
+  const mpq_class d = dax * dby - day * dbx;
+  const mpq_class u = ((b0[0] - a0[0]) * dby - (b0[1] - a0[1]) * dbx) / d;
+  e = QP2{a0[0] + u * dax, a0[1] + u * day};
+  return *e;
+}
+
+const QP2& WindingContext::exact_here(int id) {
+  const std::optional<QP2>& e = exact_[std::size_t(id)];
+  if (e) return *e;
+  CGAL::Protect_FPU_rounding<true> nearest(CGAL_FE_TONEAREST);  // CGAL's lazy evaluation assumes it
+  return exact_nearest(id);
+}
+
+const EP2& WindingContext::object(int id) {
+  std::optional<EP2>& o = objects_[std::size_t(id)];
+  if (!o) {
+    const QP2& e = exact_nearest(id);
+    o = EP2(cgal::ExactKernel::FT(e[0]), cgal::ExactKernel::FT(e[1]));
+  }
+  return *o;
+}
+
+CGAL::Comparison_result WindingContext::compare_x(const Point& p, const Point& q) {
+  if (p.id == q.id) return CGAL::EQUAL;
+  if (const auto c = certain_compare(p.x, q.x)) return *c;
+  const QP2 &a = exact_here(p.id), &b = exact_here(q.id);
+  return sign_of(cmp(a[0], b[0]));
+}
+
+CGAL::Comparison_result WindingContext::compare_y(const Point& p, const Point& q) {
+  if (p.id == q.id) return CGAL::EQUAL;
+  if (const auto c = certain_compare(p.y, q.y)) return *c;
+  const QP2 &a = exact_here(p.id), &b = exact_here(q.id);
+  return sign_of(cmp(a[1], b[1]));
+}
+
+CGAL::Comparison_result WindingContext::compare_xy(const Point& p, const Point& q) {
+  if (p.id == q.id) return CGAL::EQUAL;
+  const CGAL::Comparison_result c = compare_x(p, q);
+  return c != CGAL::EQUAL ? c : compare_y(p, q);
+}
+
+CGAL::Orientation WindingContext::orientation(const Point& p, const Point& q, const Point& r) {
+  if (p.id == q.id || q.id == r.id || p.id == r.id) return CGAL::COLLINEAR;
+  if (const auto s = certain_sign((q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x))) return CGAL::Orientation(*s);
+  const QP2 &a = exact_here(p.id), &b = exact_here(q.id), &c = exact_here(r.id);
+  return CGAL::Orientation(sgn((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])));
+}
+
+CGAL::Orientation WindingContext::side(int s, const Point& p) {
+  const std::array<int, 2> e = seg_ends_[std::size_t(s)];
+  return orientation(points_[std::size_t(e[0])], points_[std::size_t(e[1])], p);
+}
+
+bool WindingContext::collinear(int a, int b, int c) {
+  CGAL::Protect_FPU_rounding<true> up;
+  return orientation(points_[std::size_t(a)], points_[std::size_t(b)], points_[std::size_t(c)]) == CGAL::COLLINEAR;
+}
+
+CGAL::Comparison_result WindingContext::compare_slope(int s, int t) {
+  const std::array<int, 2> a = seg_ends_[std::size_t(s)], b = seg_ends_[std::size_t(t)];
+  const Point &a0 = points_[std::size_t(a[0])], &a1 = points_[std::size_t(a[1])];
+  const Point &b0 = points_[std::size_t(b[0])], &b1 = points_[std::size_t(b[1])];
+  // dy_a / dx_a against dy_b / dx_b, both dx > 0 (left to right, not vertical).
+  if (const auto g = certain_sign((a1.y - a0.y) * (b1.x - b0.x) - (b1.y - b0.y) * (a1.x - a0.x))) return sign_of(*g);
+  const QP2 &p0 = exact_here(a[0]), &p1 = exact_here(a[1]), &q0 = exact_here(b[0]), &q1 = exact_here(b[1]);
+  return sign_of(sgn((p1[1] - p0[1]) * (q1[0] - q0[0]) - (q1[1] - q0[1]) * (p1[0] - p0[0])));
+}
+
+WindingContext::Point WindingContext::crossing(int s, int t, const std::array<double, 4>& box) {
+  if (s > t) std::swap(s, t);
+  const std::uint64_t key = (std::uint64_t(std::uint32_t(s)) << 32) | std::uint32_t(t);
+  auto it = by_crossing_.find(key);
+  if (it != by_crossing_.end()) return points_[std::size_t(it->second)];
+  const int id = int(points_.size());
+  points_.push_back({IVU(0), IVU(0), id});
+  objects_.emplace_back();
+  crossing_of_.push_back({s, t});
+  exact_.emplace_back();
+  by_crossing_.emplace(key, id);
+  const std::array<int, 2> a = seg_ends_[std::size_t(s)], b = seg_ends_[std::size_t(t)];
+  const Point a0 = points_[std::size_t(a[0])], a1 = points_[std::size_t(a[1])];
+  const Point b0 = points_[std::size_t(b[0])], b1 = points_[std::size_t(b[1])];
+  const IVU dax = a1.x - a0.x, day = a1.y - a0.y, dbx = b1.x - b0.x, dby = b1.y - b0.y;
+  const IVU d = dax * dby - day * dbx;
+  Point& p = points_.back();
+  if (d.inf() > 0 || d.sup() < 0) {
+    const IVU u = ((b0.x - a0.x) * dby - (b0.y - a0.y) * dbx) / d;
+    // The crossing lies on both curves: within the intersection of their boxes.
+    const IVU x = a0.x + u * dax, y = a0.y + u * day;
+    const double xl = std::max(x.inf(), box[0]), xh = std::min(x.sup(), box[1]);
+    const double yl = std::max(y.inf(), box[2]), yh = std::min(y.sup(), box[3]);
+    if (xl <= xh && yl <= yh) {
+      p.x = IVU(xl, xh);
+      p.y = IVU(yl, yh);
+      return p;
+    }
+  }
+  // Nearly parallel in intervals: the point's interval from its exact value.
+  const QP2& e = exact_here(id);
+  CGAL::Protect_FPU_rounding<true> nearest(CGAL_FE_TONEAREST);
+  p.x = rational_interval(e[0]);
+  p.y = rational_interval(e[1]);
+  return p;
+}
+
+namespace {
+
+// CGAL arrangement traits (ArrangementXMonotoneTraits_2, no left comparison, no merging) on the
+// context's identified points; every functor answers from the context's exact predicates.
+class WindingTraits {
+ public:
+  using Point_2 = WindingContext::Point;
+  using X_monotone_curve_2 = WindingContext::Curve;
+  using Curve_2 = X_monotone_curve_2;
+  using Multiplicity = std::size_t;
+  using Has_left_category = CGAL::Tag_false;
+  using Has_merge_category = CGAL::Tag_false;
+  using Has_do_intersect_category = CGAL::Tag_false;
+  using Left_side_category = CGAL::Arr_oblivious_side_tag;
+  using Bottom_side_category = CGAL::Arr_oblivious_side_tag;
+  using Top_side_category = CGAL::Arr_oblivious_side_tag;
+  using Right_side_category = CGAL::Arr_oblivious_side_tag;
+
+  explicit WindingTraits(WindingContext* c = nullptr) : c_(c) {}
+  WindingContext& context() const { return *c_; }
+
+  struct Compare_x_2 {
+    WindingContext* c;
+    CGAL::Comparison_result operator()(const Point_2& p, const Point_2& q) const { return c->compare_x(p, q); }
+  };
+  struct Compare_xy_2 {
+    WindingContext* c;
+    CGAL::Comparison_result operator()(const Point_2& p, const Point_2& q) const { return c->compare_xy(p, q); }
+  };
+  struct Construct_min_vertex_2 {
+    const Point_2& operator()(const X_monotone_curve_2& cv) const { return cv.l; }
+  };
+  struct Construct_max_vertex_2 {
+    const Point_2& operator()(const X_monotone_curve_2& cv) const { return cv.r; }
+  };
+  struct Is_vertical_2 {
+    WindingContext* c;
+    bool operator()(const X_monotone_curve_2& cv) const { return c->vertical(cv.seg); }
+  };
+  // p (in cv's x-range) below, on or above cv.
+  struct Compare_y_at_x_2 {
+    WindingContext* c;
+    CGAL::Comparison_result operator()(const Point_2& p, const X_monotone_curve_2& cv) const {
+      if (p.id == cv.l.id || p.id == cv.r.id) return CGAL::EQUAL;
+      if (c->vertical(cv.seg)) {
+        const CGAL::Comparison_result a = c->compare_y(p, cv.l), b = c->compare_y(p, cv.r);
+        return a == b ? a : CGAL::EQUAL;
+      }
+      return CGAL::Comparison_result(int(c->side(cv.seg, p)));  // left of left -> right: above
+    }
+  };
+  // cv1 against cv2 just right of their common point: by slope, a vertical curve above all.
+  struct Compare_y_at_x_right_2 {
+    WindingContext* c;
+    CGAL::Comparison_result operator()(const X_monotone_curve_2& a, const X_monotone_curve_2& b, const Point_2&) const {
+      if (a.seg == b.seg) return CGAL::EQUAL;
+      const bool va = c->vertical(a.seg), vb = c->vertical(b.seg);
+      if (va || vb) return va == vb ? CGAL::EQUAL : va ? CGAL::LARGER : CGAL::SMALLER;
+      return c->compare_slope(a.seg, b.seg);
+    }
+  };
+  struct Equal_2 {
+    WindingContext* c;
+    bool operator()(const Point_2& p, const Point_2& q) const { return c->compare_xy(p, q) == CGAL::EQUAL; }
+    bool operator()(const X_monotone_curve_2& a, const X_monotone_curve_2& b) const {
+      return (*this)(a.l, b.l) && (*this)(a.r, b.r);
+    }
+  };
+  struct Split_2 {
+    void operator()(const X_monotone_curve_2& cv, const Point_2& p, X_monotone_curve_2& c1, X_monotone_curve_2& c2) const {
+      c1 = cv;
+      c1.r = p;
+      c2 = cv;
+      c2.l = p;
+    }
+  };
+  struct Intersect_2 {
+    WindingContext* c;
+    template <class OutputIterator>
+    OutputIterator operator()(const X_monotone_curve_2& a, const X_monotone_curve_2& b, OutputIterator oi) const;
+  };
+
+  Compare_x_2 compare_x_2_object() const { return {c_}; }
+  Compare_xy_2 compare_xy_2_object() const { return {c_}; }
+  Construct_min_vertex_2 construct_min_vertex_2_object() const { return {}; }
+  Construct_max_vertex_2 construct_max_vertex_2_object() const { return {}; }
+  Is_vertical_2 is_vertical_2_object() const { return {c_}; }
+  Compare_y_at_x_2 compare_y_at_x_2_object() const { return {c_}; }
+  Compare_y_at_x_right_2 compare_y_at_x_right_2_object() const { return {c_}; }
+  Equal_2 equal_2_object() const { return {c_}; }
+  Split_2 split_2_object() const { return {}; }
+  Intersect_2 intersect_2_object() const { return {c_}; }
+
+ private:
+  WindingContext* c_;
+};
+
+// The intersection of two curves: nothing, one point (an input point object when the crossing is
+// one: a shared end, an end on the other curve), or their overlap (collinear curves), whose
+// winding increments are the sum of both.
+template <class OutputIterator>
+OutputIterator WindingTraits::Intersect_2::operator()(const X_monotone_curve_2& a, const X_monotone_curve_2& b,
+                                                       OutputIterator oi) const {
+  using Ipt = std::pair<Point_2, Multiplicity>;
+  using Result = boost::variant<Ipt, X_monotone_curve_2>;
+  // Certainly disjoint bounding boxes (the intervals hold the exact values).
+  if (a.r.x.sup() < b.l.x.inf() || b.r.x.sup() < a.l.x.inf()) return oi;
+  const double aylo = std::min(a.l.y.inf(), a.r.y.inf()), ayhi = std::max(a.l.y.sup(), a.r.y.sup());
+  const double bylo = std::min(b.l.y.inf(), b.r.y.inf()), byhi = std::max(b.l.y.sup(), b.r.y.sup());
+  if (ayhi < bylo || byhi < aylo) return oi;
+  auto on_a = [&](const Point_2& p) { return p.id == a.l.id || p.id == a.r.id ? CGAL::COLLINEAR : c->side(a.seg, p); };
+  auto on_b = [&](const Point_2& p) { return p.id == b.l.id || p.id == b.r.id ? CGAL::COLLINEAR : c->side(b.seg, p); };
+  const int o1 = on_a(b.l), o2 = on_a(b.r);
+  if (o1 * o2 > 0) return oi;
+  if (o1 == 0 && o2 == 0) {  // collinear: the overlap of [a.l, a.r] and [b.l, b.r]
+    const Point_2& lo = c->compare_xy(a.l, b.l) == CGAL::SMALLER ? b.l : a.l;
+    const Point_2& hi = c->compare_xy(a.r, b.r) == CGAL::SMALLER ? a.r : b.r;
+    const CGAL::Comparison_result k = c->compare_xy(lo, hi);
+    if (k == CGAL::LARGER) return oi;
+    if (k == CGAL::EQUAL) {
+      *oi++ = Result(Ipt(hi, 0));
+      return oi;
+    }
+    *oi++ = Result(X_monotone_curve_2{lo, hi, a.seg, a.w + b.w});
+    return oi;
+  }
+  const int o3 = on_b(a.l), o4 = on_b(a.r);
+  if (o3 * o4 > 0) return oi;
+  // One common point: an end of one on the other, or a proper crossing.
+  const Point_2* p = o1 == 0 ? &b.l : o2 == 0 ? &b.r : o3 == 0 ? &a.l : o4 == 0 ? &a.r : nullptr;
+  if (p) {
+    *oi++ = Result(Ipt(*p, 1));
+    return oi;
+  }
+  const std::array<double, 4> box{std::max(a.l.x.inf(), b.l.x.inf()), std::min(a.r.x.sup(), b.r.x.sup()),
+                                  std::max(aylo, bylo), std::min(ayhi, byhi)};
+  *oi++ = Result(Ipt(c->crossing(a.seg, b.seg, box), 1));
+  return oi;
+}
+
+
+
+using WindingArrangement = CGAL::Arrangement_2<WindingTraits, CGAL::Arr_face_extended_dcel<WindingTraits, FaceLabel>>;
+
+}  // namespace
+
+void winding_faces(const std::vector<WCurve>& in, WindingFaces& out) {
+  using Arr = WindingArrangement;
+  WindingContext& ctx = out.points;
+  WindingTraits traits(&ctx);
+  Arr arr(&traits);
+  out.curves = in.size();
+  {
+    CGAL::Protect_FPU_rounding<true> up;  // the traits' intervals; exact fallbacks switch to nearest
+    const std::vector<WindingContext::Curve> cs = ctx.add(in);
+    CGAL::insert(arr, cs.begin(), cs.end());
+  }
+  out.edges = arr.number_of_edges();
+  // Winding numbers by a breadth-first walk from the unbounded face (winding 0, 0).
+  std::vector<Arr::Face_handle> queue{arr.unbounded_face()};
+  arr.unbounded_face()->data().region = Region::Outside;
+  auto visit = [&](Arr::Face_handle f, Arr::Ccb_halfedge_circulator c) {
+    const auto first = c;
+    do {
+      Arr::Face_handle g = c->twin()->face();
+      if (g->data().region == Region::Unset) {
+        const Winding& w = c->curve().data();
+        const int sgn_dir = c->direction() == CGAL::ARR_LEFT_TO_RIGHT ? -1 : 1;
+        FaceLabel& L = g->data();
+        L.shadow = f->data().shadow + sgn_dir * w.shadow;
+        L.receiver = f->data().receiver + sgn_dir * w.receiver;
+        L.region = L.receiver == 0 ? Region::Outside : (L.shadow == 0 ? Region::Visible : Region::Hidden);
+        queue.push_back(g);
+      }
+    } while (++c != first);
+  };
+  for (std::size_t qi = 0; qi < queue.size(); ++qi) {
+    Arr::Face_handle f = queue[qi];
+    for (auto c = f->outer_ccbs_begin(); c != f->outer_ccbs_end(); ++c) visit(f, *c);
+    for (auto c = f->inner_ccbs_begin(); c != f->inner_ccbs_end(); ++c) visit(f, *c);
+  }
+  // Remove the edges between faces of one region, so that each face is one whole piece.
+  {
+    CGAL::Protect_FPU_rounding<true> up;
+    std::vector<Arr::Halfedge_handle> merge;
+    for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e)
+      if (e->face()->data().region == e->twin()->face()->data().region) merge.push_back(e);
+    for (auto e : merge) arr.remove_edge(e);
+  }
+  auto ring = [](Arr::Ccb_halfedge_const_circulator c) {
+    std::vector<int> r;
+    const auto first = c;
+    do r.push_back(c->source()->point().id);
+    while (++c != first);
+    return r;
+  };
+  for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
+    if (f->is_unbounded()) continue;
+    WindingFace w;
+    w.region = f->data().region;
+    for (auto c = f->outer_ccbs_begin(); c != f->outer_ccbs_end(); ++c) w.outer.push_back(ring(*c));
+    for (auto c = f->inner_ccbs_begin(); c != f->inner_ccbs_end(); ++c) w.holes.push_back(ring(*c));
+    out.faces.push_back(std::move(w));
+  }
+}
+
+}  // namespace vkd::exact_detail

@@ -1,0 +1,131 @@
+// winding_arrangement.h: the faces of an arrangement of oriented segments labelled by winding
+// numbers (a receiver's boundary and the surviving shadow edges on it), built by CGAL's sweep on
+// vkd's own segment traits: points are identified (an input point object, or the crossing of two
+// input segments), every predicate is decided on intervals first and on exact rationals when the
+// interval does not decide it, and no exact number is built for a point that no undecided
+// predicate and no output needs.
+// The sweep and its traits live in winding_arrangement.cpp (a CGAL translation unit of its own);
+// this header names only CGAL's number types and Epeck's point.
+#pragma once
+#include "vkd/cgal_kernel.h"  // first: it picks CGAL's exact number type
+
+#include <gmpxx.h>
+
+#include <CGAL/Interval_nt.h>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "vkd/polygon_integral.h"
+
+namespace vkd::exact_detail {
+
+using EP2 = cgal::ExactKernel::Point_2;
+using QP2 = Pt2<mpq_class>;
+using IVU = CGAL::Interval_nt<false>;  // unprotected: only inside an upward-rounding scope (exact_rational.h)
+
+// Winding increments carried by an arrangement curve: crossing the curve, directed from its
+// lexicographically smaller end to its larger one, from its right side to its left side adds
+// `shadow` to the number of shadows and `receiver` to the receiver's winding number.
+struct Winding {
+  int shadow = 0, receiver = 0;
+  bool operator==(const Winding& o) const { return shadow == o.shadow && receiver == o.receiver; }
+};
+inline Winding operator+(const Winding& a, const Winding& b) { return {a.shadow + b.shadow, a.receiver + b.receiver}; }
+enum class Region { Unset, Outside, Visible, Hidden };
+struct FaceLabel {
+  int shadow = 0, receiver = 0;
+  Region region = Region::Unset;
+};
+
+// An input segment from a to b whose winding increments `w` hold when it is directed a -> b.
+// Points are compared as objects first: the very same EP2 object is the same point.
+struct WCurve {
+  EP2 a, b;
+  Winding w;
+};
+
+// The points, segments and exact fallbacks of one arrangement (one thread). A point is an id:
+// an input object (add() numbers them first), or the crossing of two input segments' supporting
+// lines, one id per (unordered) pair, numbered as the sweep finds them. A point's interval holds
+// its exact value; the exact value is built only when asked for.
+class WindingContext {
+ public:
+  struct Point {
+    IVU x, y;
+    int id = -1;
+  };
+  // An x-monotone piece of input segment `seg` between its points l < r (lexicographically).
+  struct Curve {
+    Point l, r;
+    int seg = -1;
+    Winding w;
+    const Winding& data() const { return w; }
+  };
+
+  // The input objects get ids in order of first appearance; a segment whose ends are equal
+  // points is dropped (it bounds nothing). Returns the curves, each oriented left to right with
+  // its winding increments flipped where the input ran right to left.
+  std::vector<Curve> add(const std::vector<WCurve>& in);
+
+  // Exactly decided predicates: interval first, exact rationals when the interval does not
+  // decide. Only inside an upward-rounding scope (IVU arithmetic, see exact_rational.h).
+  CGAL::Comparison_result compare_x(const Point& p, const Point& q);
+  CGAL::Comparison_result compare_y(const Point& p, const Point& q);
+  CGAL::Comparison_result compare_xy(const Point& p, const Point& q);
+  // Orientation of p relative to segment s's supporting line, directed from its left to right end.
+  CGAL::Orientation side(int s, const Point& p);
+  // Orientation of (p, q, r).
+  CGAL::Orientation orientation(const Point& p, const Point& q, const Point& r);
+  // Compares the slopes of two non-vertical segments.
+  CGAL::Comparison_result compare_slope(int s, int t);
+  bool vertical(int s) const { return seg_vertical_[std::size_t(s)] != 0; }
+  // Whether points a, b, c are collinear (in any rounding mode).
+  bool collinear(int a, int b, int c);
+  // The crossing of segments s and t (not parallel), its interval within `box` (x lo, x hi, y lo, y hi).
+  Point crossing(int s, int t, const std::array<double, 4>& box);
+
+  // The exact value; outside the sweep's scope (rounding to nearest: CGAL's lazy evaluation assumes it).
+  const QP2& exact(int id) { return exact_nearest(id); }
+  // The point as an EP2 object: the input object itself, or one built from its exact value
+  // (the same object for every use of the id). Outside the sweep's scope, as exact().
+  const EP2& object(int id);
+  std::size_t exact_evaluations() const { return exact_count_; }
+
+ private:
+  const QP2& exact_nearest(int id);        // assumes rounding to nearest
+  const QP2& exact_here(int id);           // switches to rounding to nearest for the evaluation
+  std::vector<std::optional<EP2>> objects_;
+  std::vector<Point> points_;
+  std::vector<std::array<int, 2>> crossing_of_;  // per id: the two segments, or (-1, -1) for an input point
+  std::vector<std::optional<QP2>> exact_;
+  std::vector<std::array<int, 2>> seg_ends_;     // per segment: the ids of its left and right ends
+  std::vector<char> seg_vertical_;
+  std::unordered_map<std::ptrdiff_t, int> by_object_;  // by the EP2's representation (CGAL::Handle::id)
+  std::unordered_map<std::uint64_t, int> by_crossing_;
+  std::size_t exact_count_ = 0;
+  int id_of(const EP2& p);
+};
+
+// One face of the labelled arrangement, after the edges between faces of one region are removed:
+// its region and its rings of point ids (outer boundaries counter-clockwise, then holes clockwise).
+struct WindingFace {
+  Region region = Region::Unset;
+  std::vector<std::vector<int>> outer, holes;
+};
+struct WindingFaces {
+  WindingContext points;  // the ids' exact values and objects
+  std::vector<WindingFace> faces;
+  std::size_t curves = 0, edges = 0;  // curves inserted, edges of the arrangement before merging
+};
+
+// The faces of the arrangement of `curves`, labelled by the winding numbers of a breadth-first
+// walk from the unbounded face (shadow 0, receiver 0): Outside where the receiver winding is 0,
+// Visible where also the shadow winding is 0, Hidden elsewhere.
+void winding_faces(const std::vector<WCurve>& curves, WindingFaces& out);
+
+}  // namespace vkd::exact_detail
