@@ -15,14 +15,6 @@ namespace vkd::fast {
 
 namespace {
 
-// The larger side of a ring's bounding box.
-double extent(const std::vector<Pt2<double>>& r) {
-  double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL};
-  for (const auto& p : r)
-    for (int m = 0; m < 2; ++m) lo[m] = std::min(lo[m], p[m]), hi[m] = std::max(hi[m], p[m]);
-  return std::max(hi[0] - lo[0], hi[1] - lo[1]);
-}
-
 // The failure checks of a finished estimate.
 void check(const QueryEstimate& e, std::vector<std::string>& failures) {
   auto bad = [](double v) { return !std::isfinite(v); };
@@ -91,8 +83,7 @@ FloatSplitEstimate float_split(const FastScene& s, const KernelBox& k, const Vec
         const double piece_area2 = ring_area2(P.ring), piece_extent = extent(P.ring);
         std::fill(pf.begin(), pf.end(), 0.0), std::fill(pa.begin(), pa.end(), 0.0), std::fill(hid.begin(), hid.end(), 0);
         for (const ShadowFragment& f : frags) {
-          const double a2 = ring_area2(f.ring);
-          const bool sliver = a2 < 1e-13 * piece_area2 || a2 < 1e-10 * piece_extent * extent(f.ring);
+          const bool sliver = is_sliver(f.ring, piece_area2, piece_extent);
           bool used = false;
           PieceValues<double> v{0, 0};
           for (std::size_t w = 0; w < nv; ++w) {

@@ -224,15 +224,29 @@ void drop_short_edges(std::vector<Pt2<double>>& r) {
 }
 }  // namespace
 
+double extent(const std::vector<Pt2<double>>& r) {
+  const Box2 b = bounds(r);
+  return std::max(b.hi[0] - b.lo[0], b.hi[1] - b.lo[1]);
+}
+
+bool is_sliver(const std::vector<Pt2<double>>& ring, double piece_area2, double piece_extent) {
+  const double a2 = ring_area2(ring);
+  return a2 < 1e-13 * piece_area2 || a2 < 1e-10 * piece_extent * extent(ring);
+}
+
 bool shadow_overlay(const ClippedPiece& piece, const PieceShadows& sh, std::vector<ShadowFragment>& out,
                     std::size_t budget, std::size_t max_splits, bool stop_at_view0) {
   std::size_t splits = 0;
   out.assign(1, ShadowFragment{piece.ring, {}});
   std::vector<Box2> box{bounds(piece.ring)};
   std::vector<std::vector<Pt2<double>>> outside;
-  std::size_t open = 1;  // fragments not hidden from view 0 (the only ones split, with stop_at_view0)
+  // With stop_at_view0: fragments hidden from view 0 or slivers (closed: never split again).
+  const double piece_area2 = ring_area2(piece.ring), piece_extent = extent(piece.ring);
+  auto sliver = [&](const std::vector<Pt2<double>>& r) { return stop_at_view0 && is_sliver(r, piece_area2, piece_extent); };
+  std::vector<char> closed{char(sliver(piece.ring))};
+  std::size_t open = closed[0] ? 0 : 1;
   for (std::size_t r = 0; r < sh.rings.size(); ++r) {
-    if (stop_at_view0 && open == 0) break;  // every fragment is hidden from view 0: nothing changes
+    if (stop_at_view0 && open == 0) break;  // every fragment is closed: nothing changes
     std::vector<Pt2<double>> S;
     for (const auto& q : sh.rings[r]) S.push_back(piece.frame.project(q));
     S = convex_hull(std::move(S));  // rounded projections of a convex polygon may not be convex
@@ -246,28 +260,29 @@ bool shadow_overlay(const ClippedPiece& piece, const PieceShadows& sh, std::vect
     const std::uint32_t w = sh.view[r];
     // Each fragment that S overlaps (and that does not have w yet) is split along S's edges: its
     // part inside S gains the view w in place, its parts outside keep its label and go to the end
-    // (S misses them). With stop_at_view0, a fragment hidden from view 0 is not split further.
+    // (S misses them). With stop_at_view0, a closed fragment is not split further.
     const std::size_t n0 = out.size();
     for (std::size_t i = 0; i < n0; ++i) {
       const std::vector<std::uint32_t>& fv = out[i].views;
-      if (apart(box[i], bs) || (stop_at_view0 && !fv.empty() && fv[0] == 0) ||
-          std::binary_search(fv.begin(), fv.end(), w))
-        continue;
+      if (apart(box[i], bs) || closed[i] || std::binary_search(fv.begin(), fv.end(), w)) continue;
       if (++splits > max_splits) return false;
       outside.clear();
       std::vector<Pt2<double>> inside = split_convex(out[i].ring, S, outside);
       if (inside.size() < 3 || !(ring_area2(inside) > 0)) continue;
       if (out.size() + outside.size() > budget) return false;
       std::vector<std::uint32_t> v = out[i].views;
-      if (v.empty() || v[0] != 0) {  // i was open: its outside parts stay open, its inside closes if w is view 0
-        open += outside.size();
-        if (w == 0) --open;
-      }
+      --open;  // i was open; its parts are open unless closed
       for (auto& o : outside) {
+        const bool c = sliver(o);
+        open += !c;
         box.push_back(bounds(o));
+        closed.push_back(c);
         out.push_back({std::move(o), v});
       }
       v.insert(std::upper_bound(v.begin(), v.end(), w), w);
+      const bool c = stop_at_view0 && (w == 0 || sliver(inside));
+      open += !c;
+      closed[i] = c;
       box[i] = bounds(inside);
       out[i] = {std::move(inside), std::move(v)};
     }

@@ -74,12 +74,21 @@ struct ShadowFragment {
 /// needed, or more than `max_splits` fragment-by-shadow splits (the work: bounding boxes reject
 /// the rest first). `stop_at_view0`: a fragment covered by a shadow of view 0 (the observer: it is
 /// then hidden for every factor) is not split further, and its label holds 0 and the views of
-/// the shadows before (float-split's use). Fragments are in no particular order.
+/// the shadows before; nor is a sliver (is_sliver: float-split takes it as hidden from every
+/// view, whatever its label), and the overlay ends when every fragment is one or the other
+/// (float-split's use). Fragments are in no particular order.
 /// \warning double precision: fragments meet within rounding (slivers of that width may be lost
 /// or labelled as their neighbour).
 bool shadow_overlay(const ClippedPiece& piece, const PieceShadows& sh, std::vector<ShadowFragment>& out,
                     std::size_t budget = 2048, std::size_t max_splits = 65536, bool stop_at_view0 = false);
 
+/// The larger side of a ring's bounding box (scene units).
+double extent(const std::vector<Pt2<double>>& r);
+/// Whether a fragment `ring` of a piece (twice its area piece_area2, its extent piece_extent) is a
+/// sliver: below 1e-13 of the piece's area, or thinner than 1e-10 of the piece's extent (twice its
+/// area below 1e-10 piece_extent times its own extent): a gap of rounding width between adjacent
+/// shadows, not a visible part (float-split's rule).
+bool is_sliver(const std::vector<Pt2<double>>& ring, double piece_area2, double piece_extent);
 /// The closed form (factor, area) of a convex fragment `ring` of piece P (its frame's projection
 /// coordinates, counter-clockwise): the fast closed form (closed_form_fast.h, proved to 2^-44
 /// relative, also near the box's faces where K is tiny) on each fan triangle, lifted to local
