@@ -1,6 +1,7 @@
 // shadow_regions: the double-precision shadows of mc-cv against analytic shadows (a square
 // occluder over a floor, central projection by hand), and the overlay's fragments against the
-// areas of overlapping squares (inclusion-exclusion); budgets refuse as documented.
+// areas of overlapping squares (inclusion-exclusion); budgets refuse as documented; with
+// stop_at_view0, a sliver between observer shadows closes (float-split never splits it again).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -125,4 +126,37 @@ TEST_CASE("shadow_overlay: fragments partition the piece, labelled by inclusion-
   // Budgets: fewer fragments or splits than needed refuse.
   CHECK_FALSE(fast::shadow_overlay(P, sh, frags, 2));
   CHECK_FALSE(fast::shadow_overlay(P, sh, frags, 2048, 1));
+}
+
+TEST_CASE("shadow_overlay: with stop_at_view0, a sliver left between observer shadows is closed", "[fast][shadows]") {
+  const ClippedPiece P = square_piece();
+  // The observer's shadows cover [-1, 1]^2 but the strip 0 <= x <= gap; an ancestor's square
+  // [-1/2, 1/2]^2 crosses the strip.
+  auto overlay = [&](double gap, bool stop) {
+    fast::PieceShadows sh;
+    sh.rings = {square3(-1, -1, 0, 1), square3(gap, -1, 1, 1), square3(-0.5, -0.5, 0.5, 0.5)};
+    sh.view = {0, 0, 1};
+    std::vector<fast::ShadowFragment> frags;
+    REQUIRE(fast::shadow_overlay(P, sh, frags, 2048, 65536, stop));
+    double by_ancestor_only = 0, total = 0;
+    for (const auto& f : frags) {
+      total += 0.5 * ring_area2(f.ring);
+      if (f.views == std::vector<std::uint32_t>{1}) by_ancestor_only += 0.5 * ring_area2(f.ring);
+    }
+    CHECK(total == Approx(4).epsilon(1e-14));
+    return std::make_pair(frags.size(), by_ancestor_only);
+  };
+  // A strip 5e-11 wide is a sliver (thinner than 1e-10 of the piece's extent): it closes, and the
+  // overlay ends before the ancestor's square (three fragments, none labelled by the ancestor alone).
+  const double thin = 5e-11;
+  CHECK(fast::is_sliver({{0, -1}, {thin, -1}, {thin, 1}, {0, 1}}, ring_area2(P.ring), fast::extent(P.ring)));
+  const auto closed = overlay(thin, true);
+  CHECK(closed.first == 3);
+  CHECK(closed.second == 0);
+  // Without stop_at_view0 the square splits the strip: its part 1 x thin is the ancestor's alone.
+  const auto split = overlay(thin, false);
+  CHECK(split.second == Approx(thin).epsilon(1e-6));
+  // A strip 1/10 wide is not a sliver: the square splits it either way.
+  CHECK_FALSE(fast::is_sliver({{0, -1}, {0.1, -1}, {0.1, 1}, {0, 1}}, ring_area2(P.ring), fast::extent(P.ring)));
+  CHECK(overlay(0.1, true).second == Approx(0.1).epsilon(1e-12));
 }
