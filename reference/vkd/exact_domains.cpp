@@ -37,6 +37,20 @@ namespace {
 
 using namespace exact_detail;
 
+// A box around a visible region in its receiver's frame (its vertices' interval bounds), as a
+// counter-clockwise polygon of point intervals: it holds the region.
+std::vector<IV2> box_around(const VisibleRegion& g) {
+  double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL};
+  for (const auto& e : g.edges)
+    for (const EP2* p : {&e.first, &e.second}) {
+      const auto& a = CGAL::approx(*p);
+      lo[0] = std::min(lo[0], a.x().inf()), hi[0] = std::max(hi[0], a.x().sup());
+      lo[1] = std::min(lo[1], a.y().inf()), hi[1] = std::max(hi[1], a.y().sup());
+    }
+  if (!(lo[0] < hi[0] && lo[1] < hi[1])) return {};
+  return {{IVU(lo[0]), IVU(lo[1])}, {IVU(hi[0]), IVU(lo[1])}, {IVU(hi[0]), IVU(hi[1])}, {IVU(lo[0]), IVU(hi[1])}};
+}
+
 // The box B(x) in exact rationals: centre, corners and inverse half-widths.
 struct ExactBox {
   Q3 x, lo, hi, invh;
@@ -235,8 +249,14 @@ struct ExactReference::Impl {
   }
 
   // `pool`: the block's candidates (block_candidates) to filter instead of traversing the tree.
+  // `within`: a convex counter-clockwise polygon (points as intervals) that holds all of the
+  // receiver that matters (an ancestor's pass: a box around what the observer sees of it). A
+  // candidate whose shadow certainly misses it (a filter, with r.filters) casts nothing that
+  // counts: it goes to out.dropped unprojected, or, once projected, its shadow is left out (and
+  // out.any set: it overlaps the cover). The guide still sees every candidate.
   ShadowSet shadows(const Receiver& r, const Vec3& vd, const std::vector<std::size_t>* only = nullptr,
-                    std::vector<std::size_t>* carry = nullptr, const std::vector<std::size_t>* pool = nullptr) const {
+                    std::vector<std::size_t>* carry = nullptr, const std::vector<std::size_t>* pool = nullptr,
+                    const std::vector<IV2>* within = nullptr) const {
     ShadowSet out;
     const Q3 v = q3(vd);
     const IK::Point_3 vk(vd[0], vd[1], vd[2]);
@@ -324,6 +344,7 @@ struct ExactReference::Impl {
       std::size_t o;
       CGAL::Orientation os[3];
       bool certain_below;
+      bool misses_within;  // its shadow certainly misses `within`
     };
     std::vector<Live> live;
     for (std::size_t o : cands) {
@@ -363,7 +384,7 @@ struct ExactReference::Impl {
       // the pyramid: the arrangement restricts shadows to the receiver.
       // First in interval arithmetic (a filter: it only ever skips an occluder whose shadow
       // certainly misses the cover; anything undecided goes on to the exact code).
-      bool certain_below = r.filters;
+      bool certain_below = r.filters, misses_within = false;
       if (r.filters) {
         CGAL::Protect_FPU_rounding<true> upward;
         IVU si[3];
@@ -408,6 +429,7 @@ struct ExactReference::Impl {
             };
             if (edge_separates(P, cover_iv, outside) || edge_separates(cover_iv, P, outside))
               continue;  // certainly misses the cover
+            misses_within = within && (edge_separates(P, *within, outside) || edge_separates(*within, P, outside));
           }
         }
       }
@@ -418,7 +440,7 @@ struct ExactReference::Impl {
         CGAL::Protect_FPU_rounding<true> upward;
         if (clip3_certainly_empty(od, all_planes)) continue;  // all_planes: base, then the sides, as clip3 below
       }
-      live.push_back({o, {os[0], os[1], os[2]}, certain_below});
+      live.push_back({o, {os[0], os[1], os[2]}, certain_below, misses_within});
     }
     // A guide in double precision (decides nothing), on the survivors (a candidate the filters
     // dropped casts no shadow with area on the cover; one survivor alone is settled by the exact
@@ -491,6 +513,10 @@ struct ExactReference::Impl {
 
     for (const Live& c : live) {
       const std::size_t o = c.o;
+      if (c.misses_within) {
+        out.dropped.push_back(o);
+        continue;
+      }
       const Triangle& od = scene.triangles[o];
       const CGAL::Orientation* os = c.os;
       const bool certain_below = c.certain_below;
@@ -562,7 +588,7 @@ struct ExactReference::Impl {
         shi.push_back({ap.x(), ap.y()});
       }
       CGAL::Sign sa = CGAL::ZERO;
-      std::optional<bool> overlaps;
+      std::optional<bool> overlaps, meets_within;
       if (r.filters) {
         CGAL::Protect_FPU_rounding<true> upward;
         IVU a2(0);
@@ -573,6 +599,7 @@ struct ExactReference::Impl {
         sa = a2.inf() > 0 ? CGAL::POSITIVE : a2.sup() < 0 ? CGAL::NEGATIVE : CGAL::ZERO;
         if (sa == CGAL::NEGATIVE) std::reverse(shi.begin(), shi.end());
         if (sa != CGAL::ZERO) overlaps = overlap_with_area_iv(shi, cover_iv);
+        if (sa != CGAL::ZERO && within) meets_within = overlap_with_area_iv(shi, *within);
       }
       if (sa == CGAL::ZERO) {  // undecided (or the plain path): exactly
         EFT a2 = 0;
@@ -589,6 +616,7 @@ struct ExactReference::Impl {
       if (!overlaps) overlaps = overlap_with_area(sh, cover);
       if (!*overlaps) continue;  // its shadow misses the receiver's cover
       out.any = true;
+      if (meets_within == std::optional<bool>(false)) continue;  // it misses all that matters
       // A convex shadow that contains every receiver vertex hides the whole receiver.
       bool covers = true;
       for (std::size_t e = 0; e < sh.size() && covers; ++e)
@@ -912,9 +940,9 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
         for (std::size_t i = blk.begin; i < blk.end; ++i) body(i, blk);
       });
     };
-    auto pass = [&](std::size_t i, Block& blk) {
+    auto pass = [&](std::size_t i, Block& blk, const std::vector<IV2>* within = nullptr) {
       if (!blk.pool) blk.pool = impl_->block_candidates(rs, blk.begin, blk.end, blk.v);
-      return impl_->shadows(rs[i], blk.v, nullptr, &blk.carry, &*blk.pool);
+      return impl_->shadows(rs[i], blk.v, nullptr, &blk.carry, &*blk.pool, within);
     };
     blocks(y, [&](std::size_t i, Block& blk) {
       sy[i] = pass(i, blk);
@@ -940,10 +968,14 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
         // V(y, x, a) on each receiver: what neither y's nor a's shadows cover.
         std::vector<Domain> da(nr);
         std::vector<char> shadowed(nr, 0);
+        std::vector<std::vector<std::size_t>> dropped(nr);
         blocks(a, [&](std::size_t i, Block& blk) {
           if (sy[i].hides_all || dy[i].area.is_zero()) return;  // y sees nothing of it
-          const ShadowSet sa = pass(i, blk);
+          // Only a's shadows on what y sees count: those that miss its box are left out.
+          const std::vector<IV2> within = vr[i].valid ? box_around(vr[i]) : std::vector<IV2>{};
+          ShadowSet sa = pass(i, blk, within.empty() ? nullptr : &within);
           shadowed[i] = sa.any;
+          dropped[i] = std::move(sa.dropped);
           if (sa.hides_all) return;
           if (sa.no_edges()) da[i] = dy[i];  // a sees all of it: V(y, x, a) is D(y, x) there
           else if (vr[i].valid)  // a's shadows on y's visible region (its boundary, not y's shadows)
@@ -953,6 +985,10 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
         });
         Domain d;
         gather(da, d);
+        // Whether a casts on some receiver's cover at all (the note below): the candidates left
+        // out unprojected are decided now, exactly, only when nothing else did cast.
+        for (std::size_t i = 0; i < nr && std::find(shadowed.begin(), shadowed.end(), 1) == shadowed.end(); ++i)
+          if (!dropped[i].empty()) shadowed[i] = impl_->shadows(rs[i], a, &dropped[i]).any;
         if (std::find(shadowed.begin(), shadowed.end(), 1) == shadowed.end())
           res.skipped.push_back("ancestor_visibility[" + std::to_string(j) + "]: no occluder meets the pyramid of any receiver");
         res.ancestors.push_back(std::move(d));

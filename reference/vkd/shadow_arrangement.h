@@ -19,6 +19,9 @@ namespace vkd::exact_detail {
 struct ShadowSet {
   bool hides_all = false;  // the viewpoint sees none of the receiver (in its plane, or one shadow covers it)
   bool any = false;        // some occluder casts a shadow of positive area on the receiver's cover
+  // Candidates passed over unprojected because their shadows certainly miss what matters (the
+  // pass's `within`): whether they cast on the cover (and so `any`) is not known.
+  std::vector<std::size_t> dropped;
   // Projected vertices. A point that does not depend on the viewpoint (an occluder vertex in the
   // receiver plane, or the cut of an occluder edge by that plane) carries its key (the vertex
   // twice, or the edge's ends sorted), so that the arrangement of several sets uses one object

@@ -111,3 +111,36 @@ TEST_CASE("the filtered exact engine equals the plain exact path on randomized n
   }
   CHECK(shadowed >= 20);  // the scenes do exercise shadows
 }
+
+// An ancestor's shadow that falls only where the observer sees nothing: the filtered pass leaves
+// its occluder out unprojected (its shadow misses a box around what y sees), yet the query still
+// knows that the ancestor casts on a receiver (no "no occluder" note), as the plain path does.
+TEST_CASE("an ancestor's shadow on what the observer cannot see changes nothing, and still counts as cast",
+          "[reference][filters]") {
+  Scene s;
+  auto quad = [&](double x0, double x1, double y0, double y1, double z) {
+    s.triangles.push_back({Vec3{x0, y0, z}, Vec3{x1, y0, z}, Vec3{x1, y1, z}});
+    s.triangles.push_back({Vec3{x0, y0, z}, Vec3{x1, y1, z}, Vec3{x0, y1, z}});
+  };
+  quad(-1, 1, -1, 1, 0);         // the floor, B(x) = [-1, 1]^3
+  quad(-1.5, 0, -1.5, 1.5, 2);   // from y = (0, 0, 4) its shadow is x <= 0: y sees x in [0, 1]
+  quad(2.5, 2.9, -0.5, 0.5, 2);  // from a = (6, 0, 4) its shadow is [-1, -0.2] x [-1, 1]; y's misses the floor
+  const Vec3 x{0, 0, 0}, y{0, 0, 4}, a{6, 0, 4};  // a's shadow of the first square misses the floor too
+  KernelBox k;
+  k.h = {1, 1, 1};
+  ExactReference ref(s);
+  ExactOptions plain;
+  plain.filters = false;
+  const ExactQueryResult f = ref.query(k, x, y, {a}, {});
+  const ExactQueryResult p = ref.query(k, x, y, {a}, {}, plain);
+  REQUIRE(f.observer);
+  REQUIRE(f.ancestors.size() == 1);
+  CHECK(f.full.factor == test::rational(test::rect_factor_z(x, k.h, -1, 1, -1, 1, 0)));
+  CHECK(f.observer->factor == test::rational(test::rect_factor_z(x, k.h, 0, 1, -1, 1, 0)));
+  CHECK(f.ancestors[0].factor == f.observer->factor);
+  CHECK(f.ancestors[0].area == f.observer->area);
+  same(f.ancestors[0].factor, p.ancestors[0].factor);
+  CAPTURE(f.skipped);
+  CHECK(f.skipped == p.skipped);
+  for (const auto& note : f.skipped) CHECK(note.rfind("ancestor_visibility[0]", 0) != 0);
+}
