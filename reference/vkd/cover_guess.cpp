@@ -97,4 +97,33 @@ std::optional<std::vector<std::size_t>> cover_guess(const GuideReceiver& r, cons
   return std::nullopt;
 }
 
+bool sees_some_point(const GuideReceiver& r, const Vec3& v, const std::vector<Triangle>& tris,
+                     const std::vector<std::size_t>& cands) {
+  constexpr double kMargin = 1e-7;
+  const std::vector<Vec3>& R3 = r.ring3;
+  if (R3.empty()) return false;
+  Vec3 c{0, 0, 0};
+  for (const Vec3& q : R3) c = c + (1.0 / double(R3.size())) * q;
+  // Whether the segment v -> p certainly misses triangle T (Moller-Trumbore, with the margin).
+  auto misses = [&](const Vec3& p, const Triangle& T) {
+    const Vec3 d = p - v, e1 = T[1] - T[0], e2 = T[2] - T[0];
+    const Vec3 pv = cross(d, e2);
+    const double det = dot(e1, pv);
+    const double scale = std::sqrt(dot(e1, e1) * dot(e2, e2) * dot(d, d));
+    if (!(std::fabs(det) > 1e-9 * scale)) return false;  // nearly parallel: not decided here
+    const Vec3 s = v - T[0], q = cross(s, e1);
+    const double u = dot(s, pv) / det, w = dot(d, q) / det, t = dot(e2, q) / det;
+    return t < -kMargin || t > 1 + kMargin || u < -kMargin || w < -kMargin || u + w > 1 + kMargin;
+  };
+  auto clear = [&](const Vec3& p) {
+    for (std::size_t o : cands)
+      if (o != r.triangle && !misses(p, tris[o])) return false;
+    return true;
+  };
+  if (clear(c)) return true;
+  for (const Vec3& q : R3)
+    if (clear(0.5 * (c + q))) return true;
+  return false;
+}
+
 }  // namespace vkd

@@ -40,4 +40,14 @@ constexpr std::size_t kGuideMaxPieces = 24;
 std::optional<std::vector<std::size_t>> cover_guess(const GuideReceiver& r, const Vec3& v, const std::vector<Triangle>& tris,
                                                     const std::vector<std::size_t>& cands);
 
+/// Whether some point of receiver r is visible from v past every triangle of `cands` (scene
+/// indices into `tris`; the receiver's own triangle is skipped), by segments from v to a few
+/// points of the ring (its vertices' centroid, then the points halfway from there to each vertex):
+/// true when one segment misses every candidate with a margin of 1e-7 (in barycentric
+/// coordinates and in its own parameter) far above the rounding of the test. The receiver is then
+/// not hidden from v, and a guide could only fail. False says nothing.
+/// \warning double precision, with that margin: a hint, never a decision on a result.
+bool sees_some_point(const GuideReceiver& r, const Vec3& v, const std::vector<Triangle>& tris,
+                     const std::vector<std::size_t>& cands);
+
 }  // namespace vkd

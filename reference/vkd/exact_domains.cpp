@@ -449,10 +449,14 @@ struct ExactReference::Impl {
     // up, by their exact shadows' arrangement. If they leave no part of the receiver visible, no
     // part is visible from v at all (the visible part only shrinks as shadows are added), and the
     // other candidates are never projected.
+    // (Unless a segment from v plainly reaches a point of the receiver past every survivor: the
+    // guide could only fail then.)
     if (!only && r.filters && cands.size() >= kGuideMinCandidates && live.size() >= 2) {
       std::vector<std::size_t> live_ids;
       for (const Live& c : live) live_ids.push_back(c.o);
-      if (const std::optional<std::vector<std::size_t>> few = cover_guess(r.guide, vd, scene.triangles, live_ids)) {
+      const bool plainly_seen = sees_some_point(r.guide, vd, scene.triangles, live_ids);
+      if (const std::optional<std::vector<std::size_t>> few =
+              plainly_seen ? std::nullopt : cover_guess(r.guide, vd, scene.triangles, live_ids)) {
         // First without constructing a point (cover_check.h): decided unless the pieces multiply.
         const std::optional<bool> hidden = hidden_by(r, vd, *few);
         if (hidden == std::optional<bool>(true)) {
