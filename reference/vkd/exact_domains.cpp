@@ -248,6 +248,52 @@ struct ExactReference::Impl {
     return out;
   }
 
+  // Moves to `dropped` the candidates whose boxes certainly miss the pyramid conv(v, W) (on the
+  // receiver plane's v side, `base`) over the polygon W = `within` (points as intervals of doubles,
+  // lifted to the receiver plane exactly): their shadows certainly miss W (a filter).
+  void drop_outside_within(const Receiver& r, const Vec3& vd, const Halfspace& base, const std::vector<IV2>& within,
+                           std::vector<std::size_t>& cands, std::vector<std::size_t>& dropped) const {
+    // W's corners (the intervals' lower ends suffice: W's vertices are single doubles) in 3-D.
+    std::vector<Q3> w3;
+    std::vector<IVU3> w3i;
+    Q3 c{0, 0, 0};
+    for (const IV2& p : within) {
+      const Q3 P = r.frame.lift(QP2{Q(p[0].inf()), Q(p[1].inf())});
+      for (int m = 0; m < 3; ++m) c[m] += P[m];
+      w3.push_back(P);
+      w3i.push_back({ivu(P[0]), ivu(P[1]), ivu(P[2])});
+    }
+    for (int m = 0; m < 3; ++m) c[m] /= Q(long(w3.size()));
+    const IVU3 ci{ivu(c[0]), ivu(c[1]), ivu(c[2])};
+    std::vector<Halfspace> planes;
+    planes.reserve(w3.size());
+    for (std::size_t e = 0; e < w3.size(); ++e) {
+      const std::size_t f = (e + 1) % w3.size();
+      int side = 0;  // of W's centroid: in intervals, else exactly
+      {
+        CGAL::Protect_FPU_rounding<true> upward;
+        const Halfspace& h = planes.emplace_back(Halfspace::side(w3[e], w3[f], w3i[e], w3i[f], vd, scene_extent));
+        const IVU g = h.niu[0] * (ci[0] - h.oiu[0]) + h.niu[1] * (ci[1] - h.oiu[1]) + h.niu[2] * (ci[2] - h.oiu[2]);
+        side = g.inf() > 0 ? 1 : g.sup() < 0 ? -1 : 0;
+      }
+      if (side < 0 || (side == 0 && planes.back().eval(c) < 0)) planes.back().flip();  // W's centroid inside
+    }
+    std::vector<const Halfspace*> all{&base};
+    for (const auto& h : planes) all.push_back(&h);
+    double lo[3], hi[3];
+    for (int m = 0; m < 3; ++m) {
+      lo[m] = hi[m] = vd[m];
+      for (const Q3& P : w3) lo[m] = std::min(lo[m], down(P[m])), hi[m] = std::max(hi[m], up(P[m]));
+    }
+    const CGAL::Bbox_3 region(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+    std::size_t k = 0;
+    for (std::size_t o : cands) {
+      if (box_may_meet(all, region, tris[o].bbox())) cands[k++] = o;
+      else dropped.push_back(o);
+    }
+    cands.resize(k);
+  }
+
   // `pool`: the block's candidates (block_candidates) to filter instead of traversing the tree.
   // `within`: a convex counter-clockwise polygon (points as intervals) that holds all of the
   // receiver that matters (an ancestor's pass: a box around what the observer sees of it). A
@@ -322,6 +368,7 @@ struct ExactReference::Impl {
       tree.traversal(PolytopeQuery{}, trav);
       std::sort(cands.begin(), cands.end());
     }
+    if (within && r.filters) drop_outside_within(r, vd, base, *within, cands, out.dropped);
     if (r.work) {
       ++r.work->passes;
       r.work->candidates += cands.size();
