@@ -9,6 +9,8 @@
 #include <CGAL/Uncertain.h>
 
 #include <algorithm>
+#include <stdexcept>
+#include <unordered_set>
 
 #include "vkd/rational_interval.h"
 
@@ -137,6 +139,26 @@ CGAL::Orientation WindingContext::orientation(const Point& p, const Point& q, co
 CGAL::Orientation WindingContext::side(int s, const Point& p) {
   const std::array<int, 2> e = seg_ends_[std::size_t(s)];
   return orientation(points_[std::size_t(e[0])], points_[std::size_t(e[1])], p);
+}
+
+int WindingContext::area_sign(const std::vector<int>& ring) {
+  {
+    CGAL::Protect_FPU_rounding<true> up;
+    const Point& o = points_[std::size_t(ring[0])];
+    IVU a(0);
+    for (std::size_t k = 1; k + 1 < ring.size(); ++k) {
+      const Point &p = points_[std::size_t(ring[k])], &q = points_[std::size_t(ring[k + 1])];
+      a += (p.x - o.x) * (q.y - o.y) - (p.y - o.y) * (q.x - o.x);
+    }
+    if (const auto s = certain_sign(a)) return *s;
+  }
+  const QP2& o = exact_nearest(ring[0]);
+  mpq_class a = 0;
+  for (std::size_t k = 1; k + 1 < ring.size(); ++k) {
+    const QP2 &p = exact_nearest(ring[k]), &q = exact_nearest(ring[k + 1]);
+    a += (p[0] - o[0]) * (q[1] - o[1]) - (p[1] - o[1]) * (q[0] - o[0]);
+  }
+  return sgn(a);
 }
 
 bool WindingContext::collinear(int a, int b, int c) {
@@ -372,27 +394,53 @@ void winding_faces(const std::vector<WCurve>& in, WindingFaces& out) {
     for (auto c = f->outer_ccbs_begin(); c != f->outer_ccbs_end(); ++c) visit(f, *c);
     for (auto c = f->inner_ccbs_begin(); c != f->inner_ccbs_end(); ++c) visit(f, *c);
   }
-  // Remove the edges between faces of one region, so that each face is one whole piece.
-  {
-    CGAL::Protect_FPU_rounding<true> up;
-    std::vector<Arr::Halfedge_handle> merge;
-    for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e)
-      if (e->face()->data().region == e->twin()->face()->data().region) merge.push_back(e);
-    for (auto e : merge) arr.remove_edge(e);
-  }
-  auto ring = [](Arr::Ccb_halfedge_const_circulator c) {
-    std::vector<int> r;
-    const auto first = c;
-    do r.push_back(c->source()->point().id);
-    while (++c != first);
-    return r;
-  };
+  // The pieces: the faces of one region joined across the edges between them (each group one
+  // whole piece; CGAL's remove_edge on each such edge would merge them one by one, relinking
+  // boundaries each time), their boundaries traced along the edges between regions, the group on
+  // the left: from a boundary halfedge into its target vertex, on to the next boundary halfedge out
+  // of that vertex through the group's faces.
+  std::vector<Arr::Face_handle> faces;
   for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
-    if (f->is_unbounded()) continue;
+    f->data().group = int(faces.size());
+    faces.push_back(f);
+  }
+  std::vector<int> parent(faces.size());
+  for (std::size_t k = 0; k < parent.size(); ++k) parent[k] = int(k);
+  auto root = [&](int k) {
+    while (parent[std::size_t(k)] != k) k = parent[std::size_t(k)] = parent[std::size_t(parent[std::size_t(k)])];
+    return k;
+  };
+  auto inner = [](Arr::Halfedge_const_handle h) { return h->face()->data().region == h->twin()->face()->data().region; };
+  for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e)
+    if (inner(e)) {
+      const int a = root(e->face()->data().group), b = root(e->twin()->face()->data().group);
+      if (a != b) parent[std::size_t(std::max(a, b))] = std::min(a, b);  // a group's root: its first face
+    }
+  const int unbounded = root(arr.unbounded_face()->data().group);
+  std::vector<std::vector<std::vector<int>>> cycles(faces.size());
+  std::unordered_set<const void*> traced;
+  for (auto h = arr.halfedges_begin(); h != arr.halfedges_end(); ++h) {
+    if (inner(h) || traced.count(&*h)) continue;
+    const int g = root(h->face()->data().group);
+    if (g == unbounded) continue;
+    std::vector<int> cycle;
+    Arr::Halfedge_const_handle c = h;
+    do {
+      traced.insert(&*c);
+      cycle.push_back(c->source()->point().id);
+      Arr::Halfedge_const_handle n = c->next();
+      while (inner(n)) n = n->twin()->next();
+      c = n;
+    } while (c != Arr::Halfedge_const_handle(h));
+    cycles[std::size_t(g)].push_back(std::move(cycle));
+  }
+  // Each group's outer boundary runs counter-clockwise (positive area), its holes clockwise.
+  for (std::size_t g = 0; g < faces.size(); ++g) {
+    if (cycles[g].empty()) continue;
     WindingFace w;
-    w.region = f->data().region;
-    for (auto c = f->outer_ccbs_begin(); c != f->outer_ccbs_end(); ++c) w.outer.push_back(ring(*c));
-    for (auto c = f->inner_ccbs_begin(); c != f->inner_ccbs_end(); ++c) w.holes.push_back(ring(*c));
+    w.region = faces[g]->data().region;
+    for (auto& c : cycles[g]) (ctx.area_sign(c) > 0 ? w.outer : w.holes).push_back(std::move(c));
+    if (w.outer.size() != 1) throw std::logic_error("winding arrangement: a piece without exactly one outer boundary");
     out.faces.push_back(std::move(w));
   }
 }

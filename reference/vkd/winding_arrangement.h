@@ -40,6 +40,7 @@ enum class Region { Unset, Outside, Visible, Hidden };
 struct FaceLabel {
   int shadow = 0, receiver = 0;
   Region region = Region::Unset;
+  int group = -1;  // winding_faces: the face's index, then its piece's
 };
 
 // An input segment from a to b whose winding increments `w` hold when it is directed a -> b.
@@ -86,6 +87,9 @@ class WindingContext {
   bool vertical(int s) const { return seg_vertical_[std::size_t(s)] != 0; }
   // Whether points a, b, c are collinear (in any rounding mode).
   bool collinear(int a, int b, int c);
+  // The sign of the area of a ring of ids (outside the sweep's scope: it rounds to nearest for
+  // the exact fallback, and sets its own upward scope for the intervals).
+  int area_sign(const std::vector<int>& ring);
   // The crossing of segments s and t (not parallel), its interval within `box` (x lo, x hi, y lo, y hi).
   Point crossing(int s, int t, const std::array<double, 4>& box);
 
@@ -111,8 +115,9 @@ class WindingContext {
   int id_of(const EP2& p);
 };
 
-// One face of the labelled arrangement, after the edges between faces of one region are removed:
-// its region and its rings of point ids (outer boundaries counter-clockwise, then holes clockwise).
+// One piece of the labelled arrangement (faces of one region joined across the edges between
+// them): its region and its rings of point ids (its outer boundary counter-clockwise, then its
+// holes clockwise).
 struct WindingFace {
   Region region = Region::Unset;
   std::vector<std::vector<int>> outer, holes;
