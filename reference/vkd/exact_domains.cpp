@@ -297,9 +297,11 @@ struct ExactReference::Impl {
   // `pool`: the block's candidates (block_candidates) to filter instead of traversing the tree.
   // `within`: a convex counter-clockwise polygon (points as intervals) that holds all of the
   // receiver that matters (an ancestor's pass: a box around what the observer sees of it). A
-  // candidate whose shadow certainly misses it (a filter, with r.filters) casts nothing that
-  // counts: it goes to out.dropped unprojected, or, once projected, its shadow is left out (and
-  // out.any set: it overlaps the cover). The guide still sees every candidate.
+  // candidate whose shadow certainly misses it (filters, with r.filters) casts nothing that
+  // counts. Three stages, each on what the one before leaves: its box misses the pyramid over
+  // `within` (drop_outside_within), or its shadow's interval polygon does (in the candidate
+  // filter): it goes to out.dropped unprojected, and the guide does not see the former; or, once
+  // projected, its shadow does: left out, with out.any set (it overlaps the cover).
   ShadowSet shadows(const Receiver& r, const Vec3& vd, const std::vector<std::size_t>* only = nullptr,
                     std::vector<std::size_t>* carry = nullptr, const std::vector<std::size_t>* pool = nullptr,
                     const std::vector<IV2>* within = nullptr) const {
