@@ -1,4 +1,4 @@
-// winding_arrangement.h: the faces of an arrangement of oriented segments labelled by winding
+// winding_arrangement.h: the pieces of an arrangement of oriented segments labelled by winding
 // numbers (a receiver's boundary and the surviving shadow edges on it), built by CGAL's sweep on
 // vkd's own segment traits: points are identified (an input point object, or the crossing of two
 // input segments), every predicate is decided on intervals first and on exact rationals when the
@@ -125,12 +125,14 @@ struct WindingFace {
 struct WindingFaces {
   WindingContext points;  // the ids' exact values and objects
   std::vector<WindingFace> faces;
-  std::size_t curves = 0, edges = 0;  // curves inserted, edges of the arrangement before merging
+  std::size_t curves = 0, edges = 0;  // curves given, edges of the arrangement (faces not joined)
 };
 
-// The faces of the arrangement of `curves`, labelled by the winding numbers of a breadth-first
-// walk from the unbounded face (shadow 0, receiver 0): Outside where the receiver winding is 0,
-// Visible where also the shadow winding is 0, Hidden elsewhere.
+// The pieces of the arrangement of `curves`: its faces labelled by the winding numbers of a
+// breadth-first walk from the unbounded face (shadow 0, receiver 0): Outside where the receiver
+// winding is 0, Visible where also the shadow winding is 0, Hidden elsewhere; the bounded faces of
+// one label joined across the edges between them, each piece's boundary traced along the edges
+// between labels (in the order of their first faces; rings from no particular vertex).
 void winding_faces(const std::vector<WCurve>& curves, WindingFaces& out);
 
 }  // namespace vkd::exact_detail
