@@ -53,7 +53,29 @@ FloatSplitEstimate float_split(const FastScene& s, const KernelBox& k, const Vec
       std::vector<Vec3> views{*y};
       views.insert(views.end(), ancestors.begin(), ancestors.end());
       const std::size_t nv = views.size();
-      const std::vector<PieceShadows> shadows = piece_shadows(s, pieces, k, x, views, opt);
+      // The observer's shadows first: a piece they close (every fragment hidden from the observer
+      // or a sliver, shadow_overlay's stop_at_view0) is in no domain but where the observer sees
+      // it, so the ancestors' shadows are not cast on it (the overlay would not apply them).
+      const std::size_t none = std::numeric_limits<std::size_t>::max();
+      std::vector<PieceShadows> shadows(pieces.size());
+      add_view_shadows(s, pieces, k, x, views, 0, {}, opt, shadows);
+      std::vector<char> closed(pieces.size(), 0);
+      std::vector<std::vector<ShadowFragment>> frags0(pieces.size());  // the observer's overlay
+      std::vector<std::size_t> rings0(pieces.size(), 0);               // of that many rings
+      if (nv > 1)
+        for (std::size_t i = 0; i < pieces.size(); ++i) {
+          if (shadows[i].whole || shadows[i].rings.empty()) continue;
+          if (!shadow_overlay(pieces[i], shadows[i], frags0[i], none, none, true))
+            throw std::logic_error("shadow_overlay refused with no budget");
+          const double a2 = ring_area2(pieces[i].ring), ext = extent(pieces[i].ring);
+          closed[i] = std::all_of(frags0[i].begin(), frags0[i].end(), [&](const ShadowFragment& f) {
+            return (!f.views.empty() && f.views[0] == 0) || is_sliver(f.ring, a2, ext);
+          });
+          rings0[i] = shadows[i].rings.size();
+        }
+      for (std::size_t w = 1; w < nv; ++w) add_view_shadows(s, pieces, k, x, views, w, closed, opt, shadows);
+      for (auto& p : shadows)
+        if (p.whole) p.rings.clear(), p.view.clear();
       // Column 0: the observer (view 0); column j: ancestor j (views 0 and j).
       std::vector<double> F(nv, 0.0), A(nv, 0.0);
       std::vector<ShadowFragment> frags;
@@ -72,8 +94,10 @@ FloatSplitEstimate float_split(const FastScene& s, const KernelBox& k, const Vec
           ++out.pieces;
           continue;
         }
-        const std::size_t none = std::numeric_limits<std::size_t>::max();
-        if (!shadow_overlay(P, sh, frags, none, none, true)) throw std::logic_error("shadow_overlay refused with no budget");
+        // On from the observer's overlay (the ancestors' rings follow the observer's).
+        frags = std::move(frags0[i]);
+        if (!closed[i] && !shadow_overlay(P, sh, frags, none, none, true, rings0[i]))
+          throw std::logic_error("shadow_overlay refused with no budget");
         // Per view: the visible fragments' closed forms, and whether any fragment is hidden. A
         // sliver (below 1e-13 of the piece's area, or thinner than 1e-10 of the piece's extent:
         // twice its area over its own extent) is a gap of rounding width between adjacent shadows,

@@ -19,7 +19,9 @@ namespace vkd::fast {
 /// for each view (observer, ancestors) the candidates of its shadow volume conv(v, B(x)) from a
 /// double BVH (s.bvh, or one built for the call), every candidate's shadow on every piece
 /// (shadow_regions.h: piece_shadows with no budget; occluders coplanar with a piece within
-/// 1e-12 relative cast nothing, as coplanar ones do in the exact reference), each shadowed piece
+/// 1e-12 relative cast nothing, as coplanar ones do in the exact reference; the ancestors' only
+/// on the pieces that the observer's shadows leave open: a piece they close, every fragment
+/// hidden from the observer or a sliver, is in no factor's domain), each shadowed piece
 /// cut into convex fragments labelled by the views that cannot see them (shadow_overlay, no
 /// budget), and the fragments visible to a factor's views summed in closed form
 /// (fragment_closed_form); a fragment below 1e-13 of its piece's area or thinner than 1e-10 of

@@ -130,7 +130,7 @@ std::vector<std::size_t> candidates(const FastScene& s, const std::vector<Clippe
 // list, of which more than `limit` make every piece not seen edge-on whole (mc-cv's budget).
 void cast_on_pieces(const FastScene& s, const std::vector<ClippedPiece>& pieces, const KernelBox& k, const Vec3& x,
                     const std::vector<Vec3>& views, std::size_t w, std::size_t limit, const ShadowOptions& opt,
-                    std::vector<PieceShadows>& per) {
+                    const std::vector<char>& skip, std::vector<PieceShadows>& per) {
   constexpr std::size_t kBlock = 64;
   const Vec3& view = views[w];
   const Vec3 v = view - x;
@@ -154,7 +154,7 @@ void cast_on_pieces(const FastScene& s, const std::vector<ClippedPiece>& pieces,
   P.coplanar_tol = opt.coplanar_tol;
   for (std::size_t i = 0; i < pieces.size(); ++i) {
     if (opt.bvh && i % kBlock == 0) load(i, std::min(pieces.size(), i + kBlock));
-    if (per[i].whole) continue;
+    if (per[i].whole || (!skip.empty() && skip[i])) continue;
     const Triangle& RT = s.triangles[pieces[i].triangle];
     const Vec3 N = cross(RT[1] - RT[0], RT[2] - RT[0]);
     // Seen edge-on (the integrand's test, on the scene coordinates): nothing visible from v,
@@ -180,15 +180,18 @@ void cast_on_pieces(const FastScene& s, const std::vector<ClippedPiece>& pieces,
 
 }  // namespace
 
+void add_view_shadows(const FastScene& s, const std::vector<ClippedPiece>& pieces, const KernelBox& k, const Vec3& x,
+                      const std::vector<Vec3>& views, std::size_t w, const std::vector<char>& skip, const ShadowOptions& opt,
+                      std::vector<PieceShadows>& per) {
+  const std::size_t limit = opt.bvh ? std::numeric_limits<std::size_t>::max()  // no budget
+                                    : std::min(opt.budget, opt.max_pairs / std::max<std::size_t>(1, pieces.size()));
+  cast_on_pieces(s, pieces, k, x, views, w, limit, opt, skip, per);
+}
+
 std::vector<PieceShadows> piece_shadows(const FastScene& s, const std::vector<ClippedPiece>& pieces, const KernelBox& k,
                                         const Vec3& x, const std::vector<Vec3>& views, const ShadowOptions& opt) {
-  const std::size_t np = pieces.size();
-  std::vector<PieceShadows> per(np);
-  for (std::size_t w = 0; w < views.size(); ++w) {
-    const std::size_t limit = opt.bvh ? std::numeric_limits<std::size_t>::max()  // no budget
-                                      : std::min(opt.budget, opt.max_pairs / std::max<std::size_t>(1, np));
-    cast_on_pieces(s, pieces, k, x, views, w, limit, opt, per);
-  }
+  std::vector<PieceShadows> per(pieces.size());
+  for (std::size_t w = 0; w < views.size(); ++w) add_view_shadows(s, pieces, k, x, views, w, {}, opt, per);
   for (auto& p : per)
     if (p.whole) p.rings.clear(), p.view.clear();
   return per;
@@ -235,17 +238,22 @@ bool is_sliver(const std::vector<Pt2<double>>& ring, double piece_area2, double 
 }
 
 bool shadow_overlay(const ClippedPiece& piece, const PieceShadows& sh, std::vector<ShadowFragment>& out,
-                    std::size_t budget, std::size_t max_splits, bool stop_at_view0) {
+                    std::size_t budget, std::size_t max_splits, bool stop_at_view0, std::size_t first) {
   std::size_t splits = 0;
-  out.assign(1, ShadowFragment{piece.ring, {}});
-  std::vector<Box2> box{bounds(piece.ring)};
+  if (first == 0) out.assign(1, ShadowFragment{piece.ring, {}});
+  std::vector<Box2> box;
   std::vector<std::vector<Pt2<double>>> outside;
   // With stop_at_view0: fragments hidden from view 0 or slivers (closed: never split again).
   const double piece_area2 = ring_area2(piece.ring), piece_extent = extent(piece.ring);
   auto sliver = [&](const std::vector<Pt2<double>>& r) { return stop_at_view0 && is_sliver(r, piece_area2, piece_extent); };
-  std::vector<char> closed{char(sliver(piece.ring))};
-  std::size_t open = closed[0] ? 0 : 1;
-  for (std::size_t r = 0; r < sh.rings.size(); ++r) {
+  std::vector<char> closed;
+  std::size_t open = 0;
+  for (const ShadowFragment& f : out) {
+    box.push_back(bounds(f.ring));
+    closed.push_back(stop_at_view0 && ((!f.views.empty() && f.views[0] == 0) || sliver(f.ring)));
+    open += !closed.back();
+  }
+  for (std::size_t r = first; r < sh.rings.size(); ++r) {
     if (stop_at_view0 && open == 0) break;  // every fragment is closed: nothing changes
     std::vector<Pt2<double>> S;
     for (const auto& q : sh.rings[r]) S.push_back(piece.frame.project(q));

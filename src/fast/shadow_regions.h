@@ -61,6 +61,12 @@ struct ShadowOptions {
 std::vector<PieceShadows> piece_shadows(const FastScene& s, const std::vector<ClippedPiece>& pieces, const KernelBox& k,
                                         const Vec3& x, const std::vector<Vec3>& views, const ShadowOptions& opt = {});
 
+/// piece_shadows' work for views[w] alone, added to `per` (one entry per piece, labels w; a piece
+/// made `whole` keeps its rings: piece_shadows clears them at the end), leaving out the pieces
+/// marked in `skip` (empty: none).
+void add_view_shadows(const FastScene& s, const std::vector<ClippedPiece>& pieces, const KernelBox& k, const Vec3& x,
+                      const std::vector<Vec3>& views, std::size_t w, const std::vector<char>& skip, const ShadowOptions& opt,
+                      std::vector<PieceShadows>& per);
 /// A convex fragment of a piece (projection coordinates of the piece's frame, counter-clockwise)
 /// and the views (ascending) whose shadows cover it (none: seen from every view).
 struct ShadowFragment {
@@ -76,11 +82,13 @@ struct ShadowFragment {
 /// then hidden for every factor) is not split further, and its label holds 0 and the views of
 /// the shadows before; nor is a sliver (is_sliver: float-split takes it as hidden from every
 /// view, whatever its label), and the overlay ends when every fragment is one or the other
-/// (float-split's use). Fragments are in no particular order.
+/// (float-split's use). Fragments are in no particular order. `first` > 0: `out` holds the overlay
+/// of the rings before it (the same piece, the same stop_at_view0), which goes on from there.
 /// \warning double precision: fragments meet within rounding (slivers of that width may be lost
 /// or labelled as their neighbour).
 bool shadow_overlay(const ClippedPiece& piece, const PieceShadows& sh, std::vector<ShadowFragment>& out,
-                    std::size_t budget = 2048, std::size_t max_splits = 65536, bool stop_at_view0 = false);
+                    std::size_t budget = 2048, std::size_t max_splits = 65536, bool stop_at_view0 = false,
+                    std::size_t first = 0);
 
 /// The larger side of a ring's bounding box (scene units).
 double extent(const std::vector<Pt2<double>>& r);

@@ -111,3 +111,38 @@ TEST_CASE("float-split equals exact to 1e-9 on Sponza pixels, with no failure", 
                         Vec3{-10.840375638894159, 27.77049108384817, -27.68323464468532}})
     compare(s, k, x, y, anc, 1e-9, "sponza");
 }
+
+TEST_CASE("float-split: no ancestor shadow is cast on a piece the observer cannot see", "[fast][float-split]") {
+  // The floor square [-1, 1]^2 (B(x) = [-1, 1]^3), hidden from y = (0, 0, 4) by the square
+  // [-3, 3]^2 at z = 2. From a = (0, 0, 3) a triangle reaches within 1e-12 of a's level above the
+  // floor: a shadow projected from the apex, which float-split reports as a failure and which makes
+  // the piece unshadowed. Cast after the observer's shadows have closed the piece, it is never cast:
+  // no failure, and every factor but the full one is exactly 0, as exactly.
+  Scene s;
+  auto quad = [&](double x0, double x1, double y0, double y1, double z) {
+    s.triangles.push_back({Vec3{x0, y0, z}, Vec3{x1, y0, z}, Vec3{x1, y1, z}});
+    s.triangles.push_back({Vec3{x0, y0, z}, Vec3{x1, y1, z}, Vec3{x0, y1, z}});
+  };
+  quad(-1, 1, -1, 1, 0);
+  quad(-3, 3, -3, 3, 2);
+  s.triangles.push_back({Vec3{-0.1, 0, 3 - 1e-12}, Vec3{0.1, 0, 3 - 1e-12}, Vec3{0, 0.05, 2.5}});
+  KernelBox k;
+  k.h = {1, 1, 1};
+  const Vec3 x{0, 0, 0}, y{0, 0, 4}, a{0, 0, 3};
+  fast::EmbreeScene rays(s.triangles);
+  const fast::TriangleBvh bvh(s.triangles);
+  const fast::FloatSplitEstimate fs = fast::float_split({s.triangles, rays, &bvh}, k, x, y, {a});
+  std::string failures;
+  for (const auto& m : fs.failures) failures += m + "; ";
+  CAPTURE(failures);
+  CHECK(fs.failures.empty());
+  const std::vector<double> f = fast::factor_values(fs.estimate);
+  REQUIRE(f.size() == 3);
+  CHECK(f[0] == Approx(0.75).epsilon(1e-14));  // (27/64) (4/3)^2
+  CHECK(f[1] == 0);
+  CHECK(f[2] == 0);
+  // Seen from a alone (no observer in the way), the same triangle is an apex failure: the test
+  // does reach that case.
+  const fast::FloatSplitEstimate alone = fast::float_split({s.triangles, rays, &bvh}, k, x, a, {});
+  CHECK_FALSE(alone.failures.empty());
+}
