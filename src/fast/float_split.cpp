@@ -65,12 +65,10 @@ FloatSplitEstimate float_split(const FastScene& s, const KernelBox& k, const Vec
       if (nv > 1)
         for (std::size_t i = 0; i < pieces.size(); ++i) {
           if (shadows[i].whole || shadows[i].rings.empty()) continue;
-          if (!shadow_overlay(pieces[i], shadows[i], frags0[i], none, none, true))
+          bool all_closed = false;
+          if (!shadow_overlay(pieces[i], shadows[i], frags0[i], none, none, true, 0, &all_closed))
             throw std::logic_error("shadow_overlay refused with no budget");
-          const double a2 = ring_area2(pieces[i].ring), ext = extent(pieces[i].ring);
-          closed[i] = std::all_of(frags0[i].begin(), frags0[i].end(), [&](const ShadowFragment& f) {
-            return (!f.views.empty() && f.views[0] == 0) || is_sliver(f.ring, a2, ext);
-          });
+          closed[i] = all_closed;
           rings0[i] = shadows[i].rings.size();
         }
       for (std::size_t w = 1; w < nv; ++w) add_view_shadows(s, pieces, k, x, views, w, closed, opt, shadows);

@@ -238,7 +238,7 @@ bool is_sliver(const std::vector<Pt2<double>>& ring, double piece_area2, double 
 }
 
 bool shadow_overlay(const ClippedPiece& piece, const PieceShadows& sh, std::vector<ShadowFragment>& out,
-                    std::size_t budget, std::size_t max_splits, bool stop_at_view0, std::size_t first) {
+                    std::size_t budget, std::size_t max_splits, bool stop_at_view0, std::size_t first, bool* all_closed) {
   std::size_t splits = 0;
   if (first == 0) out.assign(1, ShadowFragment{piece.ring, {}});
   std::vector<Box2> box;
@@ -295,6 +295,7 @@ bool shadow_overlay(const ClippedPiece& piece, const PieceShadows& sh, std::vect
       out[i] = {std::move(inside), std::move(v)};
     }
   }
+  if (all_closed) *all_closed = stop_at_view0 && open == 0;
   return true;
 }
 

@@ -84,11 +84,12 @@ struct ShadowFragment {
 /// view, whatever its label), and the overlay ends when every fragment is one or the other
 /// (float-split's use). Fragments are in no particular order. `first` > 0: `out` holds the overlay
 /// of the rings before it (the same piece, the same stop_at_view0), which goes on from there.
+/// `all_closed` (given): set to whether stop_at_view0 left every fragment closed.
 /// \warning double precision: fragments meet within rounding (slivers of that width may be lost
 /// or labelled as their neighbour).
 bool shadow_overlay(const ClippedPiece& piece, const PieceShadows& sh, std::vector<ShadowFragment>& out,
                     std::size_t budget = 2048, std::size_t max_splits = 65536, bool stop_at_view0 = false,
-                    std::size_t first = 0);
+                    std::size_t first = 0, bool* all_closed = nullptr);
 
 /// The larger side of a ring's bounding box (scene units).
 double extent(const std::vector<Pt2<double>>& r);

@@ -137,7 +137,9 @@ TEST_CASE("shadow_overlay: with stop_at_view0, a sliver left between observer sh
     sh.rings = {square3(-1, -1, 0, 1), square3(gap, -1, 1, 1), square3(-0.5, -0.5, 0.5, 0.5)};
     sh.view = {0, 0, 1};
     std::vector<fast::ShadowFragment> frags;
-    REQUIRE(fast::shadow_overlay(P, sh, frags, 2048, 65536, stop));
+    bool all_closed = false;
+    REQUIRE(fast::shadow_overlay(P, sh, frags, 2048, 65536, stop, 0, &all_closed));
+    CHECK(all_closed == (stop && gap < 1e-10));  // every fragment hidden from the observer or a sliver
     double by_ancestor_only = 0, total = 0;
     for (const auto& f : frags) {
       total += 0.5 * ring_area2(f.ring);
