@@ -7,6 +7,17 @@
 
 namespace vkd {
 
+namespace {
+
+// The average of a ring's vertices.
+Vec3 centroid(const std::vector<Vec3>& ring) {
+  Vec3 c{0, 0, 0};
+  for (const Vec3& q : ring) c = c + (1.0 / double(ring.size())) * q;
+  return c;
+}
+
+}  // namespace
+
 std::optional<std::vector<std::size_t>> cover_guess(const GuideReceiver& r, const Vec3& v, const std::vector<Triangle>& tris,
                                                     const std::vector<std::size_t>& cands) {
   using P2 = Pt2<double>;
@@ -16,8 +27,7 @@ std::optional<std::vector<std::size_t>> cover_guess(const GuideReceiver& r, cons
   if (!(std::fabs(sv) > 0)) return std::nullopt;
   const double sg = sv > 0 ? 1 : -1;
   const std::vector<Vec3>& R3 = r.ring3;
-  Vec3 c{0, 0, 0};
-  for (const Vec3& q : R3) c = c + (1.0 / double(R3.size())) * q;
+  const Vec3 c = centroid(R3);
   std::vector<Vec3> side;
   for (std::size_t e = 0; e < R3.size(); ++e) {
     Vec3 m = cross(R3[e] - v, R3[(e + 1) % R3.size()] - v);
@@ -102,8 +112,7 @@ bool sees_some_point(const GuideReceiver& r, const Vec3& v, const std::vector<Tr
   constexpr double kMargin = 1e-7;
   const std::vector<Vec3>& R3 = r.ring3;
   if (R3.empty()) return false;
-  Vec3 c{0, 0, 0};
-  for (const Vec3& q : R3) c = c + (1.0 / double(R3.size())) * q;
+  const Vec3 c = centroid(R3);
   // Whether the segment v -> p certainly misses triangle T (Moller-Trumbore, with the margin).
   auto misses = [&](const Vec3& p, const Triangle& T) {
     const Vec3 d = p - v, e1 = T[1] - T[0], e2 = T[2] - T[0];

@@ -248,6 +248,43 @@ struct ExactReference::Impl {
     return out;
   }
 
+  // The side planes of the pyramid conv(v, P) over a convex polygon P of the receiver plane (its
+  // 3-D points, their intervals, its centroid c and c's intervals): one plane through v per edge,
+  // oriented to hold c (decided in intervals, else exactly).
+  std::vector<Halfspace> pyramid_sides(const std::vector<Q3>& P, const std::vector<IVU3>& Pi, const Q3& c, const IVU3& ci,
+                                       const Vec3& vd) const {
+    std::vector<Halfspace> planes;
+    const std::size_t n = P.size();
+    planes.reserve(n);
+    std::vector<int> centroid_side(n, 0);
+    {
+      CGAL::Protect_FPU_rounding<true> upward;
+      for (std::size_t e = 0; e < n; ++e) {
+        const std::size_t f = (e + 1) % n;
+        const Halfspace& h = planes.emplace_back(Halfspace::side(P[e], P[f], Pi[e], Pi[f], vd, scene_extent));
+        const IVU g = h.niu[0] * (ci[0] - h.oiu[0]) + h.niu[1] * (ci[1] - h.oiu[1]) + h.niu[2] * (ci[2] - h.oiu[2]);
+        centroid_side[e] = g.inf() > 0 ? 1 : g.sup() < 0 ? -1 : 0;
+      }
+    }
+    for (std::size_t e = 0; e < n; ++e)
+      if (centroid_side[e] < 0 || (centroid_side[e] == 0 && planes[e].eval(c) < 0)) planes[e].flip();
+    return planes;
+  }
+
+  // A box that holds conv(v, P) (outward-rounded bounds of v and of P's points).
+  static CGAL::Bbox_3 pyramid_box(const std::vector<Q3>& P, const Q3& v) {
+    double lo[3], hi[3];
+    for (int m = 0; m < 3; ++m) {
+      lo[m] = down(v[m]);
+      hi[m] = up(v[m]);
+      for (const auto& p : P) {
+        lo[m] = std::min(lo[m], down(p[m]));
+        hi[m] = std::max(hi[m], up(p[m]));
+      }
+    }
+    return CGAL::Bbox_3(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+  }
+
   // Moves to `dropped` the candidates whose boxes certainly miss the pyramid conv(v, W) (on the
   // receiver plane's v side, `base`) over the polygon W = `within` (points as intervals of doubles,
   // lifted to the receiver plane exactly): their shadows certainly miss W (a filter).
@@ -264,28 +301,10 @@ struct ExactReference::Impl {
       w3i.push_back({ivu(P[0]), ivu(P[1]), ivu(P[2])});
     }
     for (int m = 0; m < 3; ++m) c[m] /= Q(long(w3.size()));
-    const IVU3 ci{ivu(c[0]), ivu(c[1]), ivu(c[2])};
-    std::vector<Halfspace> planes;
-    planes.reserve(w3.size());
-    for (std::size_t e = 0; e < w3.size(); ++e) {
-      const std::size_t f = (e + 1) % w3.size();
-      int side = 0;  // of W's centroid: in intervals, else exactly
-      {
-        CGAL::Protect_FPU_rounding<true> upward;
-        const Halfspace& h = planes.emplace_back(Halfspace::side(w3[e], w3[f], w3i[e], w3i[f], vd, scene_extent));
-        const IVU g = h.niu[0] * (ci[0] - h.oiu[0]) + h.niu[1] * (ci[1] - h.oiu[1]) + h.niu[2] * (ci[2] - h.oiu[2]);
-        side = g.inf() > 0 ? 1 : g.sup() < 0 ? -1 : 0;
-      }
-      if (side < 0 || (side == 0 && planes.back().eval(c) < 0)) planes.back().flip();  // W's centroid inside
-    }
+    const std::vector<Halfspace> planes = pyramid_sides(w3, w3i, c, {ivu(c[0]), ivu(c[1]), ivu(c[2])}, vd);
     std::vector<const Halfspace*> all{&base};
     for (const auto& h : planes) all.push_back(&h);
-    double lo[3], hi[3];
-    for (int m = 0; m < 3; ++m) {
-      lo[m] = hi[m] = vd[m];
-      for (const Q3& P : w3) lo[m] = std::min(lo[m], down(P[m])), hi[m] = std::max(hi[m], up(P[m]));
-    }
-    const CGAL::Bbox_3 region(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+    const CGAL::Bbox_3 region = pyramid_box(w3, q3(vd));
     std::size_t k = 0;
     for (std::size_t o : cands) {
       if (box_may_meet(all, region, tris[o].bbox())) cands[k++] = o;
@@ -326,40 +345,16 @@ struct ExactReference::Impl {
     }
     // Pyramid conv(v, cover): the receiver plane (v's side) and one plane through v per edge,
     // oriented to hold the cover's centroid (decided in intervals, else exactly).
-    std::vector<Halfspace> planes;
-    const std::size_t n = r.cover3.size();
-    planes.reserve(n);
-    std::vector<int> centroid_side(n, 0);
-    {
-      CGAL::Protect_FPU_rounding<true> upward;
-      for (std::size_t e = 0; e < n; ++e) {
-        const std::size_t f = (e + 1) % n;
-        const Halfspace& h = planes.emplace_back(Halfspace::side(r.cover3[e], r.cover3[f], r.cover3_iv[e], r.cover3_iv[f], vd, scene_extent));
-        const IVU3& c = r.cover_centroid_iv;
-        const IVU g = h.niu[0] * (c[0] - h.oiu[0]) + h.niu[1] * (c[1] - h.oiu[1]) + h.niu[2] * (c[2] - h.oiu[2]);
-        centroid_side[e] = g.inf() > 0 ? 1 : g.sup() < 0 ? -1 : 0;
-      }
-    }
-    for (std::size_t e = 0; e < n; ++e)
-      if (centroid_side[e] < 0 || (centroid_side[e] == 0 && planes[e].eval(r.cover_centroid) < 0)) planes[e].flip();
+    const std::vector<Halfspace> planes = pyramid_sides(r.cover3, r.cover3_iv, r.cover_centroid, r.cover_centroid_iv, vd);
     const Halfspace& base = r.base[sside > 0 ? 0 : 1];
     // Conservative candidates: triangles whose boxes meet the pyramid's bounding box.
-    double lo[3], hi[3];
-    for (int m = 0; m < 3; ++m) {
-      lo[m] = down(v[m]);
-      hi[m] = up(v[m]);
-      for (const auto& p : r.cover3) {
-        lo[m] = std::min(lo[m], down(p[m]));
-        hi[m] = std::max(hi[m], up(p[m]));
-      }
-    }
+    const CGAL::Bbox_3 region = pyramid_box(r.cover3, v);
     std::vector<const Halfspace*> all_planes;  // pruning by the certified box bound (a filter)
     if (r.filters) {
       all_planes.push_back(&base);
       for (const auto& h : planes) all_planes.push_back(&h);
     }
     std::vector<std::size_t> cands;
-    const CGAL::Bbox_3 region(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
     if (only) {
       cands = *only;
     } else if (pool && r.filters) {
@@ -1040,9 +1035,10 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
         gather(da, d);
         // Whether a casts on some receiver's cover at all (the note below): the candidates left
         // out unprojected are decided now, exactly, only when nothing else did cast.
-        for (std::size_t i = 0; i < nr && std::find(shadowed.begin(), shadowed.end(), 1) == shadowed.end(); ++i)
-          if (!dropped[i].empty()) shadowed[i] = impl_->shadows(rs[i], a, &dropped[i]).any;
-        if (std::find(shadowed.begin(), shadowed.end(), 1) == shadowed.end())
+        bool cast = std::find(shadowed.begin(), shadowed.end(), 1) != shadowed.end();
+        for (std::size_t i = 0; i < nr && !cast; ++i)
+          if (!dropped[i].empty()) cast = impl_->shadows(rs[i], a, &dropped[i]).any;
+        if (!cast)
           res.skipped.push_back("ancestor_visibility[" + std::to_string(j) + "]: no occluder meets the pyramid of any receiver");
         res.ancestors.push_back(std::move(d));
       }

@@ -72,8 +72,7 @@ FloatSplitEstimate float_split(const FastScene& s, const KernelBox& k, const Vec
           rings0[i] = shadows[i].rings.size();
         }
       for (std::size_t w = 1; w < nv; ++w) add_view_shadows(s, pieces, k, x, views, w, closed, opt, shadows);
-      for (auto& p : shadows)
-        if (p.whole) p.rings.clear(), p.view.clear();
+      drop_whole_rings(shadows);
       // Column 0: the observer (view 0); column j: ancestor j (views 0 and j).
       std::vector<double> F(nv, 0.0), A(nv, 0.0);
       std::vector<ShadowFragment> frags;

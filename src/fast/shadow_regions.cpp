@@ -192,9 +192,13 @@ std::vector<PieceShadows> piece_shadows(const FastScene& s, const std::vector<Cl
                                         const Vec3& x, const std::vector<Vec3>& views, const ShadowOptions& opt) {
   std::vector<PieceShadows> per(pieces.size());
   for (std::size_t w = 0; w < views.size(); ++w) add_view_shadows(s, pieces, k, x, views, w, {}, opt, per);
+  drop_whole_rings(per);
+  return per;
+}
+
+void drop_whole_rings(std::vector<PieceShadows>& per) {
   for (auto& p : per)
     if (p.whole) p.rings.clear(), p.view.clear();
-  return per;
 }
 
 namespace {

@@ -62,11 +62,13 @@ std::vector<PieceShadows> piece_shadows(const FastScene& s, const std::vector<Cl
                                         const Vec3& x, const std::vector<Vec3>& views, const ShadowOptions& opt = {});
 
 /// piece_shadows' work for views[w] alone, added to `per` (one entry per piece, labels w; a piece
-/// made `whole` keeps its rings: piece_shadows clears them at the end), leaving out the pieces
-/// marked in `skip` (empty: none).
+/// made `whole` keeps its rings until drop_whole_rings, as piece_shadows ends), leaving out the
+/// pieces marked in `skip` (empty: none).
 void add_view_shadows(const FastScene& s, const std::vector<ClippedPiece>& pieces, const KernelBox& k, const Vec3& x,
                       const std::vector<Vec3>& views, std::size_t w, const std::vector<char>& skip, const ShadowOptions& opt,
                       std::vector<PieceShadows>& per);
+/// Clears the rings and views of the pieces made `whole` (they are sampled or taken as a whole).
+void drop_whole_rings(std::vector<PieceShadows>& per);
 /// A convex fragment of a piece (projection coordinates of the piece's frame, counter-clockwise)
 /// and the views (ascending) whose shadows cover it (none: seen from every view).
 struct ShadowFragment {
