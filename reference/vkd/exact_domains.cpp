@@ -11,6 +11,8 @@
 #include "vkd/exact_domains.h"
 
 #include "vkd/cgal_kernel.h"
+#include "vkd/line_plane.h"
+#include "vkd/recipe_point.h"
 
 #include <tbb/parallel_for.h>
 
@@ -546,14 +548,22 @@ struct ExactReference::Impl {
     };
     const EFT sve = side_cached(vd);
     // The point of the line (a, b) in the receiver plane, given s(a) != s(b) (decided exactly by
-    // the caller, so the line meets the plane in one point): one lazy construction (CGAL's
-    // line-plane intersection) whose exact value is computed in one go when some predicate or the
-    // integration asks for it, rather than a tree of lazy numbers, each evaluated on its own.
-    const EK::Plane_3 plane_e(EK::Point_3(Ae[0], Ae[1], Ae[2]), EK::Vector_3(Ne[0], Ne[1], Ne[2]));
-    auto ep3 = [](const Vec3& q) { return EK::Point_3(q[0], q[1], q[2]); };
-    const EK::Point_3 ve = ep3(vd);  // v, once for all its projections
-    auto on_plane = [&](const EK::Point_3& a, const Vec3& b) {
-      const auto hit = CGAL::intersection(EK::Line_3(a, ep3(b)), plane_e);
+    // the caller, so the line meets the plane in one point): p_m = (b_m s(a) - a_m s(b)) /
+    // (s(a) - s(b)) (m = fi, fj, invariant to the scale of s). A lazy point: intervals now (s by
+    // the plane's interval evaluation), its rational computed in one go (LinePlane::meet, integer
+    // arithmetic on the doubles) when some predicate or the integration asks for it.
+    const auto plane_q = std::make_shared<const LinePlane>(r.frame.N, r.frame.A, fi, fj);
+    auto on_plane = [&](const Vec3& a, const Vec3& b) {
+      {
+        CGAL::Protect_FPU_rounding<true> upward;
+        const IVU sa = side_of_plane.eval_up(a), sb = side_of_plane.eval_up(b), den = sa - sb;
+        if (den.inf() > 0 || den.sup() < 0)
+          return recipe_point((IVU(b[fi]) * sa - IVU(a[fi]) * sb) / den, (IVU(b[fj]) * sa - IVU(a[fj]) * sb) / den,
+                              [plane_q, a, b] { return plane_q->meet(a, b); });
+      }
+      // The intervals do not show the ends at different levels: CGAL's exact construction.
+      const EK::Plane_3 plane_e(EK::Point_3(Ae[0], Ae[1], Ae[2]), EK::Vector_3(Ne[0], Ne[1], Ne[2]));
+      const auto hit = CGAL::intersection(EK::Line_3(EK::Point_3(a[0], a[1], a[2]), EK::Point_3(b[0], b[1], b[2])), plane_e);
       const EK::Point_3* p = hit ? boost::get<EK::Point_3>(&*hit) : nullptr;
       if (!p) throw std::logic_error("exact reference: a line whose ends are at different levels of a plane does not cross it");
       return EP2(p->cartesian(fi), p->cartesian(fj));
@@ -583,7 +593,7 @@ struct ExactReference::Impl {
             else if (os[k] == vside)
               // Central projection from v: p = v + (q - v) s(v) / (s(v) - s(q)), s(q) < s(v): the
               // point of the line (v, q) in the plane.
-              id = out.point(on_plane(ve, od[k]));
+              id = out.point(on_plane(vd, od[k]));
             it = vertex_id.emplace(od[k], id).first;
           }
           vid[k] = it->second;
@@ -599,7 +609,7 @@ struct ExactReference::Impl {
             const std::pair<Vec3, Vec3> pr = P < R ? std::make_pair(P, R) : std::make_pair(R, P);
             auto it = cut_id.find(pr);
             if (it == cut_id.end()) {
-              EP2 c = on_plane(ep3(pr.first), pr.second);
+              EP2 c = on_plane(pr.first, pr.second);
               it = cut_id.emplace(pr, out.point(std::move(c), pr)).first;
             }
             poly.push_back(it->second);

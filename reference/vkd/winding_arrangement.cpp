@@ -13,6 +13,7 @@
 #include <unordered_set>
 
 #include "vkd/rational_interval.h"
+#include "vkd/recipe_point.h"
 
 namespace vkd::exact_detail {
 
@@ -34,6 +35,26 @@ std::optional<int> certain_sign(const IVU& a) {
   if (a.sup() < 0) return -1;
   if (a.inf() == 0 && a.sup() == 0) return 0;
   return std::nullopt;
+}
+
+// The crossing of the lines a0 a1 and b0 b1 (not parallel), exactly: in homogeneous integer
+// coordinates (a point (X, Y, W) is (X / W, Y / W); the line through two points and the point of
+// two lines are cross products), then one gcd per coordinate.
+QP2 crossing_value(const QP2& a0, const QP2& a1, const QP2& b0, const QP2& b1) {
+  using H = std::array<mpz_class, 3>;
+  auto homogeneous = [](const QP2& p) -> H {
+    const mpz_class &xn = p[0].get_num(), &xd = p[0].get_den(), &yn = p[1].get_num(), &yd = p[1].get_den();
+    if (xd == yd) return {xn, yn, xd};
+    return {xn * yd, yn * xd, xd * yd};
+  };
+  auto cross = [](const H& p, const H& q) -> H {
+    return {p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]};
+  };
+  const H c = cross(cross(homogeneous(a0), homogeneous(a1)), cross(homogeneous(b0), homogeneous(b1)));
+  QP2 out{mpq_class(c[0], c[2]), mpq_class(c[1], c[2])};
+  out[0].canonicalize();
+  out[1].canonicalize();
+  return out;
 }
 
 }  // namespace
@@ -78,18 +99,13 @@ const QP2& WindingContext::exact_nearest(int id) {
   if (e) return *e;
   ++exact_count_;
   const std::array<int, 2> cr = crossing_of_[std::size_t(id)];
-  if (cr[0] < 0) {
-    const auto& pe = CGAL::exact(*objects_[std::size_t(id)]);
+  if (const std::optional<EP2>& o = objects_[std::size_t(id)]) {  // an input object, or a crossing's (object())
+    const auto& pe = CGAL::exact(*o);
     e = QP2{mpq_class(pe.x()), mpq_class(pe.y())};
     return *e;
   }
-  // The crossing of the supporting lines a0 + u (a1 - a0) and b0 + v (b1 - b0) (not parallel).
   const std::array<int, 2> s = seg_ends_[std::size_t(cr[0])], t = seg_ends_[std::size_t(cr[1])];
-  const QP2 a0 = exact_nearest(s[0]), a1 = exact_nearest(s[1]), b0 = exact_nearest(t[0]), b1 = exact_nearest(t[1]);
-  const mpq_class dax = a1[0] - a0[0], day = a1[1] - a0[1], dbx = b1[0] - b0[0], dby = b1[1] - b0[1];
-  const mpq_class d = dax * dby - day * dbx;
-  const mpq_class u = ((b0[0] - a0[0]) * dby - (b0[1] - a0[1]) * dbx) / d;
-  e = QP2{a0[0] + u * dax, a0[1] + u * day};
+  e = crossing_value(exact_nearest(s[0]), exact_nearest(s[1]), exact_nearest(t[0]), exact_nearest(t[1]));
   return *e;
 }
 
@@ -102,10 +118,26 @@ const QP2& WindingContext::exact_here(int id) {
 
 const EP2& WindingContext::object(int id) {
   std::optional<EP2>& o = objects_[std::size_t(id)];
-  if (!o) {
-    const QP2& e = exact_nearest(id);
-    o = EP2(cgal::ExactKernel::FT(e[0]), cgal::ExactKernel::FT(e[1]));
+  if (o) return *o;
+  if (const std::optional<QP2>& e = exact_[std::size_t(id)]) {
+    o = EP2(cgal::ExactKernel::FT((*e)[0]), cgal::ExactKernel::FT((*e)[1]));
+    return *o;
   }
+  // A crossing not yet evaluated: its interval now, its rational (crossing_value, from the exact
+  // values of the input objects at the segments' ends) only if some later predicate or integration
+  // asks for it; exact_nearest then takes it from the object.
+  const std::array<int, 2> cr = crossing_of_[std::size_t(id)];
+  const std::array<int, 2> s = seg_ends_[std::size_t(cr[0])], t = seg_ends_[std::size_t(cr[1])];
+  const Point& p = points_[std::size_t(id)];
+  o = recipe_point(p.x, p.y,
+                   [a0 = *objects_[std::size_t(s[0])], a1 = *objects_[std::size_t(s[1])], b0 = *objects_[std::size_t(t[0])],
+                    b1 = *objects_[std::size_t(t[1])]] {
+                     auto q = [](const EP2& e) {
+                       const auto& x = CGAL::exact(e);
+                       return QP2{mpq_class(x.x()), mpq_class(x.y())};
+                     };
+                     return crossing_value(q(a0), q(a1), q(b0), q(b1));
+                   });
   return *o;
 }
 

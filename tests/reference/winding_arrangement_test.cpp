@@ -112,11 +112,22 @@ std::vector<Face> plain_faces(const std::vector<WCurve>& in, std::size_t& edges)
   return out;
 }
 
-std::vector<Face> filtered_faces(const std::vector<WCurve>& in, std::size_t& edges, std::size_t* exact_evaluations = nullptr) {
+// `objects_first`: every ring vertex's object (WindingContext::object) is built before its exact
+// value is asked for, so that crossings not yet evaluated are lazy recipe points whose exact
+// value is then computed through the object.
+std::vector<Face> filtered_faces(const std::vector<WCurve>& in, std::size_t& edges, std::size_t* exact_evaluations = nullptr,
+                                 bool objects_first = false) {
   WindingFaces wf;
   winding_faces(in, wf);
   edges = wf.edges;
   if (exact_evaluations) *exact_evaluations = wf.points.exact_evaluations();  // the sweep's, before the output's
+  if (objects_first)
+    for (const WindingFace& f : wf.faces) {
+      for (const auto& r : f.outer)
+        for (int i : r) wf.points.object(i);
+      for (const auto& r : f.holes)
+        for (int i : r) wf.points.object(i);
+    }
   std::vector<Face> out;
   for (const WindingFace& f : wf.faces) {
     Face F{f.region, {}, {}};
@@ -250,7 +261,7 @@ TEST_CASE("winding arrangement: the filtered faces equal the plain exact arrange
     CAPTURE(trial, text);
     std::size_t e1 = 0, e2 = 0, ex = 0;
     const std::vector<Face> plain = plain_faces(cs, e1);
-    const std::vector<Face> filtered = filtered_faces(cs, e2, &ex);
+    const std::vector<Face> filtered = filtered_faces(cs, e2, &ex, trial % 2 == 1);
     REQUIRE(e1 == e2);
     CAPTURE(describe(plain), describe(filtered));
     REQUIRE(plain.size() == filtered.size());
