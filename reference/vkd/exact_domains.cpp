@@ -338,7 +338,9 @@ struct ExactReference::Impl {
     }
     const int sside = sgn(sv);
     if (carry && !carry->empty() && r.filters) {
-      if (hidden_by(r, vd, *carry) == std::optional<bool>(true)) {
+      // Not tried when a segment from v plainly passes the carried occluders to a point of the
+      // receiver (sees_some_point, a hint): they cannot hide all of it then.
+      if (!sees_some_point(r.guide, vd, scene.triangles, *carry) && hidden_by(r, vd, *carry) == std::optional<bool>(true)) {
         out.any = true;
         out.hides_all = true;
         return out;
