@@ -34,6 +34,30 @@ function(vkd_warnings)
   endforeach()
 endfunction()
 
+# The executables' allocator: jemalloc (Debian's libjemalloc-dev). The exact engine makes and
+# frees many small objects (CGAL's sweep and lazy numbers, GMP's integers): 7-12% faster on the
+# Sponza sets than with glibc's malloc (tools/bench, README). Not under the sanitizers, which
+# bring their own allocator (tools/sanitize and tools/fuzz turn it off; so does -fsanitize here).
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  set(vkd_jemalloc_default OFF)
+else()
+  set(vkd_jemalloc_default ON)
+endif()
+option(VKD_JEMALLOC "link the executables with jemalloc" ${vkd_jemalloc_default})
+if(VKD_JEMALLOC)
+  find_library(VKD_JEMALLOC_LIBRARY NAMES jemalloc)
+  if(NOT VKD_JEMALLOC_LIBRARY)
+    message(FATAL_ERROR "jemalloc not found (Debian's libjemalloc-dev): run tools/setup, or configure with -DVKD_JEMALLOC=OFF")
+  endif()
+endif()
+function(vkd_allocator)
+  if(VKD_JEMALLOC)
+    foreach(t ${ARGN})
+      target_link_libraries(${t} PRIVATE ${VKD_JEMALLOC_LIBRARY})
+    endforeach()
+  endif()
+endfunction()
+
 # Every library is one folder and is named after it: vkd_library(FOLDER SOURCES f.cpp...
 # [PUBLIC deps...] [PRIVATE deps...]) makes the static library vkd_<name> of FOLDER's sources
 # (given relative to FOLDER), with the project's warnings, where <name> is the folder under src/
@@ -119,6 +143,7 @@ target_include_directories(vkd PRIVATE tools/vkd)
 target_link_libraries(vkd PRIVATE vkd_render vkd_estimate vkd_report vkd_stability vkd_check vkd_reference vkd_io vkd_fast vkd_core
                       CLI11::CLI11 TBB::tbb)
 set_target_properties(vkd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+vkd_allocator(vkd)
 target_compile_definitions(vkd PRIVATE VKD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # --- tests ---------------------------------------------------------------------------------
@@ -198,6 +223,7 @@ endforeach()
 add_executable(vkd_bench tools/bench/vkd_bench.cpp)
 target_link_libraries(vkd_bench PRIVATE vkd_reference vkd_fast vkd_core TBB::tbb)
 set_target_properties(vkd_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+vkd_allocator(vkd_bench)
 
 # vkd render: small renders against independent references (closed form, path tracer)
 foreach(mode leak analytic auto threads errors estimate seeds)
