@@ -10,6 +10,7 @@
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include <algorithm>
+#include <cstdint>
 #include <cerrno>
 #include <charconv>
 #include <cstdlib>
@@ -273,18 +274,30 @@ void analyze_scene(Scene& s, const std::string& what) {
               n2 = q1[0] * q2[1] - q1[1] * q2[0];
     if (n0 == 0 && n1 == 0 && n2 == 0) ++s.stats.degenerate;
   }
-  // Duplicates (same vertex set): sort triangle indices by their sorted vertices (8 bytes per
-  // triangle rather than a map of keys), count equal neighbours.
-  auto key = [&](std::size_t i) {
-    std::array<Vec3, 3> k = s.triangles[i];
-    std::sort(k.begin(), k.end());
-    return k;
+  // Duplicates (same vertex set): sort triangle indices by their sorted vertices, count equal
+  // neighbours. Each triangle's vertex order is found once (one byte per triangle: the first,
+  // second and third smallest vertex, two bits each), so that a comparison sorts nothing (9 bytes
+  // per triangle rather than a map of keys).
+  std::vector<std::uint8_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Triangle& t = s.triangles[i];
+    std::array<std::uint8_t, 3> o{0, 1, 2};
+    std::sort(o.begin(), o.end(), [&](std::uint8_t a, std::uint8_t b) { return t[a] < t[b]; });
+    order[i] = std::uint8_t(o[0] | o[1] << 2 | o[2] << 4);
+  }
+  auto vertex = [&](std::size_t i, int k) -> const Vec3& { return s.triangles[i][(order[i] >> (2 * k)) & 3]; };
+  auto less = [&](std::size_t a, std::size_t b) {
+    for (int k = 0; k < 3; ++k) {
+      if (vertex(a, k) < vertex(b, k)) return true;
+      if (vertex(b, k) < vertex(a, k)) return false;
+    }
+    return false;
   };
   std::vector<std::size_t> idx(n);
   for (std::size_t i = 0; i < n; ++i) idx[i] = i;
-  std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+  std::sort(idx.begin(), idx.end(), less);
   for (std::size_t i = 1; i < n; ++i)
-    if (key(idx[i]) == key(idx[i - 1])) ++s.stats.duplicated;
+    if (!less(idx[i - 1], idx[i])) ++s.stats.duplicated;  // sorted: not less means equal
   if (s.stats.degenerate)
     s.warnings.push_back(what + ": " + std::to_string(s.stats.degenerate) + " degenerate (zero-area) triangles");
   if (s.stats.duplicated)

@@ -2,8 +2,13 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <fstream>
+#include <random>
+#include <set>
+#include <sstream>
 
 #include "vkd/case.h"
 #include "vkd/error.h"
@@ -28,6 +33,30 @@ TEST_CASE("OBJ: polygons are fan-triangulated, doubles taken exactly, duplicates
   REQUIRE(s.triangles[3][2][2] == 0.30000000000000004);
   REQUIRE(s.stats.duplicated == 1);
   REQUIRE(s.stats.degenerate == 1);
+}
+
+TEST_CASE("OBJ: duplicates are counted whatever their vertex order, against a set of sorted vertex triples", "[scene_io]") {
+  std::mt19937 g(18);
+  for (int trial = 0; trial < 20; ++trial) {
+    // A few vertices (some equal in two coordinates), many faces over them: repeats in every order.
+    std::ostringstream obj;
+    const int nv = 6 + trial % 5;
+    for (int v = 0; v < nv; ++v) obj << "v " << v % 3 << ' ' << (v * 7) % 5 << ' ' << v / 2 << '\n';
+    std::set<std::array<int, 3>> distinct;
+    int faces = 0;
+    for (int f = 0; f < 60; ++f) {
+      std::array<int, 3> t{int(g() % nv), int(g() % nv), int(g() % nv)};
+      if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+      obj << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
+      ++faces;
+      std::sort(t.begin(), t.end());  // distinct vertex indices here are distinct points
+      distinct.insert(t);
+    }
+    CAPTURE(trial, obj.str());
+    const Scene s = load_mesh(write_tmp("dup.obj", obj.str()));
+    REQUIRE(s.triangles.size() == std::size_t(faces));
+    REQUIRE(s.stats.duplicated == std::size_t(faces) - distinct.size());
+  }
 }
 
 TEST_CASE("OBJ: bad input names the file and line", "[scene_io]") {
