@@ -563,12 +563,9 @@ struct ExactReference::Impl {
           return recipe_point((IVU(b[fi]) * sa - IVU(a[fi]) * sb) / den, (IVU(b[fj]) * sa - IVU(a[fj]) * sb) / den,
                               [plane_q, a, b] { return plane_q->meet(a, b); });
       }
-      // The intervals do not show the ends at different levels: CGAL's exact construction.
-      const EK::Plane_3 plane_e(EK::Point_3(Ae[0], Ae[1], Ae[2]), EK::Vector_3(Ne[0], Ne[1], Ne[2]));
-      const auto hit = CGAL::intersection(EK::Line_3(EK::Point_3(a[0], a[1], a[2]), EK::Point_3(b[0], b[1], b[2])), plane_e);
-      const EK::Point_3* p = hit ? boost::get<EK::Point_3>(&*hit) : nullptr;
-      if (!p) throw std::logic_error("exact reference: a line whose ends are at different levels of a plane does not cross it");
-      return EP2(p->cartesian(fi), p->cartesian(fj));
+      // The intervals do not show the ends at different levels: the rational at once.
+      const QP2 e = plane_q->meet(a, b);
+      return EP2(EFT(e[0]), EFT(e[1]));
     };
 
     for (const Live& c : live) {

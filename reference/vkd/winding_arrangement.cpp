@@ -37,6 +37,11 @@ std::optional<int> certain_sign(const IVU& a) {
   return std::nullopt;
 }
 
+QP2 exact_of(const EP2& p) {
+  const auto& e = CGAL::exact(p);
+  return QP2{mpq_class(e.x()), mpq_class(e.y())};
+}
+
 // The crossing of the lines a0 a1 and b0 b1 (not parallel), exactly: in homogeneous integer
 // coordinates (a point (X, Y, W) is (X / W, Y / W); the line through two points and the point of
 // two lines are cross products), then one gcd per coordinate.
@@ -100,8 +105,7 @@ const QP2& WindingContext::exact_nearest(int id) {
   ++exact_count_;
   const std::array<int, 2> cr = crossing_of_[std::size_t(id)];
   if (const std::optional<EP2>& o = objects_[std::size_t(id)]) {  // an input object, or a crossing's (object())
-    const auto& pe = CGAL::exact(*o);
-    e = QP2{mpq_class(pe.x()), mpq_class(pe.y())};
+    e = exact_of(*o);
     return *e;
   }
   const std::array<int, 2> s = seg_ends_[std::size_t(cr[0])], t = seg_ends_[std::size_t(cr[1])];
@@ -131,13 +135,7 @@ const EP2& WindingContext::object(int id) {
   const Point& p = points_[std::size_t(id)];
   o = recipe_point(p.x, p.y,
                    [a0 = *objects_[std::size_t(s[0])], a1 = *objects_[std::size_t(s[1])], b0 = *objects_[std::size_t(t[0])],
-                    b1 = *objects_[std::size_t(t[1])]] {
-                     auto q = [](const EP2& e) {
-                       const auto& x = CGAL::exact(e);
-                       return QP2{mpq_class(x.x()), mpq_class(x.y())};
-                     };
-                     return crossing_value(q(a0), q(a1), q(b0), q(b1));
-                   });
+                    b1 = *objects_[std::size_t(t[1])]] { return crossing_value(exact_of(a0), exact_of(a1), exact_of(b0), exact_of(b1)); });
   return *o;
 }
 

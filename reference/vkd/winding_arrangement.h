@@ -95,8 +95,10 @@ class WindingContext {
 
   // The exact value; outside the sweep's scope (rounding to nearest: CGAL's lazy evaluation assumes it).
   const QP2& exact(int id) { return exact_nearest(id); }
-  // The point as an EP2 object: the input object itself, or one built from its exact value
-  // (the same object for every use of the id). Outside the sweep's scope, as exact().
+  // The point as an EP2 object (the same object for every use of the id): the input object
+  // itself; for a crossing, one built from its exact value if that is known, else a lazy
+  // recipe point (recipe_point.h) that computes it from the segments' end objects only if asked
+  // (exact() then takes it from there). Outside the sweep's scope, as exact().
   const EP2& object(int id);
   std::size_t exact_evaluations() const { return exact_count_; }
 
