@@ -35,9 +35,9 @@ function(vkd_warnings)
 endfunction()
 
 # The executables' allocator: jemalloc (Debian's libjemalloc-dev). The exact engine makes and
-# frees many small objects (CGAL's sweep and lazy numbers, GMP's integers): 7-12% faster on the
-# Sponza sets than with glibc's malloc (tools/bench, README). Not under the sanitizers, which
-# bring their own allocator (tools/sanitize and tools/fuzz turn it off; so does -fsanitize here).
+# frees many small objects (CGAL's sweep and lazy numbers, GMP's integers): 9-11% faster on the
+# Sponza pixel and centroid sets than with glibc's malloc (README). Off by default when
+# CMAKE_CXX_FLAGS asks for a sanitizer (tools/sanitize, tools/fuzz), which brings its own.
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   set(vkd_jemalloc_default OFF)
 else()
