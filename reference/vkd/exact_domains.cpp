@@ -998,6 +998,9 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
       });
     };
     auto pass = [&](std::size_t i, Block& blk, const std::vector<IV2>* within = nullptr) {
+      // A block of one receiver (a query with one) shares nothing: the pass's own traversal, pruned
+      // by its own pyramid, is cheaper than the block's followed by the pass's filter.
+      if (blk.end - blk.begin == 1) return impl_->shadows(rs[i], blk.v, nullptr, &blk.carry, nullptr, within);
       if (!blk.pool) blk.pool = impl_->block_candidates(rs, blk.begin, blk.end, blk.v);
       return impl_->shadows(rs[i], blk.v, nullptr, &blk.carry, &*blk.pool, within);
     };
