@@ -97,6 +97,8 @@ struct Receiver {
   std::vector<IVU3> cover3_iv;  // cover3 and its centroid as intervals (the pyramid's planes)
   IVU3 cover_centroid_iv;
   std::vector<std::array<IVU, 2>> cover_iv;  // the cover as intervals (the passes' filters)
+  std::array<double, 4> cover_box;           // x lo, x hi, y lo, y hi: bounds of the cover (doubles)
+  QP2 centre;                                // the ring's centroid of vertices: strictly inside it
   GuideReceiver guide;  // the receiver rounded to double, for the guide of each pass (cover_guess.h)
   Domain whole;         // the ring integrated once: the full domain's part, and any view's when it sees all or none of it
 };
@@ -726,8 +728,53 @@ struct ExactReference::Impl {
       for (std::size_t k = 0; k < ring.size(); ++k) receiver_edge(ring[k], ring[(k + 1) % ring.size()]);
     }
     for (const ShadowSet* s : sets) s->curves(curves, canon);
+    // On a receiver of its own (no earlier region: its inside is convex, so connected), with a
+    // seed of known shadow winding inside it (the ring's centre, unless it lies on a shadow's
+    // boundary): the shadow curves that certainly miss the receiver (the cover's box, or the far
+    // side of one of the ring's edge lines, in intervals) are left out. Their crossings outside
+    // the receiver were about half of all edges on the Sponza sets (the floor set's first query:
+    // 2,689 edges -> 1,778).
+    std::optional<WindingSeed> seed;
+    if (!within && r.filters) {
+      const EP2 c = ep2(r.centre);
+      int w = 0;
+      for (const ShadowSet* s : sets) {
+        const std::optional<int> ws = s->winding_at(c);
+        if (!ws) {
+          w = -1;
+          break;
+        }
+        w += *ws;
+      }
+      if (w >= 0) {
+        seed = WindingSeed{c, w};
+        const std::array<double, 4>& b = r.cover_box;
+        std::vector<IV2> ring_iv;
+        for (const auto& p : r.ring) ring_iv.push_back({ivu(p[0]), ivu(p[1])});
+        std::size_t k = 0;
+        CGAL::Protect_FPU_rounding<true> upward;
+        for (std::size_t i = 0; i < curves.size(); ++i) {
+          const WCurve& cv = curves[i];
+          const auto &p = CGAL::approx(cv.a), &q = CGAL::approx(cv.b);
+          bool misses = cv.w.receiver == 0 &&
+                        ((p.x().sup() < b[0] && q.x().sup() < b[0]) || (p.x().inf() > b[1] && q.x().inf() > b[1]) ||
+                         (p.y().sup() < b[2] && q.y().sup() < b[2]) || (p.y().inf() > b[3] && q.y().inf() > b[3]));
+          // Or both ends certainly on the outer side of one edge line of the (convex) ring.
+          for (std::size_t e = 0; e < ring_iv.size() && cv.w.receiver == 0 && !misses; ++e) {
+            const IV2 &u = ring_iv[e], &v = ring_iv[(e + 1) % ring_iv.size()];
+            const IVU op = (v[0] - u[0]) * (p.y() - u[1]) - (v[1] - u[1]) * (p.x() - u[0]);
+            const IVU oq = (v[0] - u[0]) * (q.y() - u[1]) - (v[1] - u[1]) * (q.x() - u[0]);
+            misses = op.sup() < 0 && oq.sup() < 0;
+          }
+          if (misses) continue;
+          if (k != i) curves[k] = std::move(curves[i]);
+          ++k;
+        }
+        curves.resize(k);
+      }
+    }
     WindingFaces arr;
-    winding_faces(curves, arr);
+    winding_faces(curves, arr, seed);
     if (r.work) {
       ++r.work->arrangements;
       r.work->curves += arr.curves;
@@ -836,6 +883,13 @@ struct ExactReference::Impl {
       else
         for (const auto& p : ring) r.ring3.push_back(r.frame.lift(p));
       for (const auto& p : r.cover) r.cover_iv.push_back({ivu(p[0]), ivu(p[1])});
+      r.cover_box = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+      for (const auto& p : r.cover_iv)
+        for (int m = 0; m < 2; ++m)
+          r.cover_box[2 * m] = std::min(r.cover_box[2 * m], p[m].inf()), r.cover_box[2 * m + 1] = std::max(r.cover_box[2 * m + 1], p[m].sup());
+      r.centre = {0, 0};
+      for (const auto& p : ring) r.centre[0] += p[0], r.centre[1] += p[1];
+      r.centre[0] /= Q(long(ring.size())), r.centre[1] /= Q(long(ring.size()));
       for (const Q3& P : r.cover3) r.cover3_iv.push_back({ivu(P[0]), ivu(P[1]), ivu(P[2])});
       for (int m = 0; m < 3; ++m) r.cover_centroid_iv[m] = ivu(r.cover_centroid[m]);
       r.base.emplace_back(r.frame.N, r.frame.A);

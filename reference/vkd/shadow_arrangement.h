@@ -48,13 +48,51 @@ struct ShadowSet {
       if (e.second != 0) return false;
     return true;
   }
+  std::vector<std::vector<int>> rings;  // the shadows added, as counter-clockwise rings of point ids
   void add_ring(const std::vector<int>& ring) {
+    rings.push_back(ring);
     for (std::size_t k = 0; k < ring.size(); ++k) {
       int a = ring[k], b = ring[(k + 1) % ring.size()];
       if (a == b) continue;
       if (a < b) ++net[{a, b}];
       else --net[{b, a}];
     }
+  }
+  // The number of the shadows added that hold the point c (exact; ci: its intervals) strictly
+  // inside, or nullopt when c lies on the boundary of one: each side decided on intervals, and
+  // exactly where they do not decide.
+  std::optional<int> winding_at(const EP2& c) const {
+    const auto& ci = CGAL::approx(c);
+    int count = 0;
+    for (const std::vector<int>& ring : rings) {
+      bool out = false;
+      std::vector<std::size_t> undecided;
+      {
+        CGAL::Protect_FPU_rounding<true> upward;
+        for (std::size_t k = 0; k < ring.size() && !out; ++k) {
+          const auto& a = CGAL::approx(points[std::size_t(ring[k])]);
+          const auto& b = CGAL::approx(points[std::size_t(ring[(k + 1) % ring.size()])]);
+          const IVU o = (b.x() - a.x()) * (ci.y() - a.y()) - (b.y() - a.y()) * (ci.x() - a.x());
+          if (o.sup() < 0) out = true;
+          else if (!(o.inf() > 0)) undecided.push_back(k);
+        }
+      }
+      if (out) continue;
+      bool on = false;
+      for (std::size_t k : undecided) {
+        const CGAL::Orientation o =
+            CGAL::orientation(points[std::size_t(ring[k])], points[std::size_t(ring[(k + 1) % ring.size()])], c);
+        if (o == CGAL::NEGATIVE) {
+          out = true;
+          break;
+        }
+        on = on || o == CGAL::COLLINEAR;
+      }
+      if (out) continue;
+      if (on) return std::nullopt;
+      ++count;
+    }
+    return count;
   }
   // The surviving edges as arrangement curves, with their shadow winding increments; `canon`
   // maps each exact point to one object across the sets of an arrangement.

@@ -389,40 +389,81 @@ using WindingArrangement = CGAL::Arrangement_2<WindingTraits, CGAL::Arr_face_ext
 
 }  // namespace
 
-void winding_faces(const std::vector<WCurve>& in, WindingFaces& out) {
+void winding_faces(const std::vector<WCurve>& in, WindingFaces& out, const std::optional<WindingSeed>& seed) {
   using Arr = WindingArrangement;
   WindingContext& ctx = out.points;
   WindingTraits traits(&ctx);
   Arr arr(&traits);
   out.curves = in.size();
+  int seed_id = -1;
   {
     CGAL::Protect_FPU_rounding<true> up;  // the traits' intervals; exact fallbacks switch to nearest
     const std::vector<WindingContext::Curve> cs = ctx.add(in);
-    CGAL::insert(arr, cs.begin(), cs.end());
+    if (seed) {  // the seed as an isolated point of the same sweep
+      const std::vector<WindingContext::Point> p{ctx.point(seed->point)};
+      seed_id = p[0].id;
+      CGAL::insert_empty(arr, cs.begin(), cs.end(), p.begin(), p.end());
+    } else {
+      CGAL::insert(arr, cs.begin(), cs.end());
+    }
   }
   out.edges = arr.number_of_edges();
-  // Winding numbers by a breadth-first walk from the unbounded face (winding 0, 0).
-  std::vector<Arr::Face_handle> queue{arr.unbounded_face()};
-  arr.unbounded_face()->data().region = Region::Outside;
-  auto visit = [&](Arr::Face_handle f, Arr::Ccb_halfedge_circulator c) {
-    const auto first = c;
-    do {
-      Arr::Face_handle g = c->twin()->face();
-      if (g->data().region == Region::Unset) {
-        const Winding& w = c->curve().data();
-        const int sgn_dir = c->direction() == CGAL::ARR_LEFT_TO_RIGHT ? -1 : 1;
-        FaceLabel& L = g->data();
-        L.shadow = f->data().shadow + sgn_dir * w.shadow;
-        L.receiver = f->data().receiver + sgn_dir * w.receiver;
-        L.region = L.receiver == 0 ? Region::Outside : (L.shadow == 0 ? Region::Visible : Region::Hidden);
-        queue.push_back(g);
-      }
-    } while (++c != first);
+  auto region_of = [](const FaceLabel& L) {
+    return L.receiver == 0 ? Region::Outside : (L.shadow == 0 ? Region::Visible : Region::Hidden);
   };
-  for (std::size_t qi = 0; qi < queue.size(); ++qi) {
-    Arr::Face_handle f = queue[qi];
-    for (auto c = f->outer_ccbs_begin(); c != f->outer_ccbs_end(); ++c) visit(f, *c);
-    for (auto c = f->inner_ccbs_begin(); c != f->inner_ccbs_end(); ++c) visit(f, *c);
+  // Winding numbers by a breadth-first walk from `start` into the faces `enter` admits, each
+  // labelled by `label` (given the face it is entered from, the curve's increments and the sign of
+  // the crossing).
+  auto walk = [&](Arr::Face_handle start, auto&& enter, auto&& label) {
+    std::vector<Arr::Face_handle> queue{start};
+    auto visit = [&](Arr::Face_handle f, Arr::Ccb_halfedge_circulator c) {
+      const auto first = c;
+      do {
+        Arr::Face_handle g = c->twin()->face();
+        if (enter(g->data())) {
+          label(g->data(), f->data(), c->curve().data(), c->direction() == CGAL::ARR_LEFT_TO_RIGHT ? -1 : 1);
+          queue.push_back(g);
+        }
+      } while (++c != first);
+    };
+    for (std::size_t qi = 0; qi < queue.size(); ++qi) {
+      Arr::Face_handle f = queue[qi];
+      for (auto c = f->outer_ccbs_begin(); c != f->outer_ccbs_end(); ++c) visit(f, *c);
+      for (auto c = f->inner_ccbs_begin(); c != f->inner_ccbs_end(); ++c) visit(f, *c);
+    }
+  };
+  auto unset = [](const FaceLabel& L) { return L.region == Region::Unset; };
+  arr.unbounded_face()->data().region = Region::Outside;
+  if (!seed) {  // both windings from the unbounded face (winding 0, 0)
+    walk(arr.unbounded_face(), unset, [&](FaceLabel& L, const FaceLabel& from, const Winding& w, int sgn) {
+      L.shadow = from.shadow + sgn * w.shadow;
+      L.receiver = from.receiver + sgn * w.receiver;
+      L.region = region_of(L);
+    });
+  } else {
+    // The receiver windings from the unbounded face (the receiver's boundary is whole; a face is
+    // marked Outside once reached), then the shadow windings from the seed's face, inside the
+    // receiver only.
+    walk(arr.unbounded_face(), unset, [&](FaceLabel& L, const FaceLabel& from, const Winding& w, int sgn) {
+      L.receiver = from.receiver + sgn * w.receiver;
+      L.region = Region::Outside;
+    });
+    Arr::Face_handle start;
+    bool found = false;
+    for (auto v = arr.vertices_begin(); v != arr.vertices_end() && !found; ++v)
+      if (v->is_isolated() && v->point().id == seed_id) start = v->face(), found = true;
+    if (!found) throw std::logic_error("winding arrangement: the seed is not an isolated point");
+    for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
+      if (f->data().receiver != 0) f->data().region = Region::Unset;
+    if (start->data().receiver == 0) throw std::logic_error("winding arrangement: the seed is outside the receiver");
+    start->data().shadow = seed->shadow;
+    start->data().region = region_of(start->data());
+    walk(start, unset, [&](FaceLabel& L, const FaceLabel& from, const Winding& w, int sgn) {
+      L.shadow = from.shadow + sgn * w.shadow;
+      L.region = region_of(L);
+    });
+    for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
+      if (f->data().region == Region::Unset) throw std::logic_error("winding arrangement: a face inside the receiver not reached from the seed");
   }
   // The pieces: the faces of one region joined across the edges between them (each group one
   // whole piece; CGAL's remove_edge on each such edge would merge them one by one, relinking

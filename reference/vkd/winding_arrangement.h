@@ -72,6 +72,8 @@ class WindingContext {
   // points is dropped (it bounds nothing). Returns the curves, each oriented left to right with
   // its winding increments flipped where the input ran right to left.
   std::vector<Curve> add(const std::vector<WCurve>& in);
+  // The point of an object (its id, numbered like add()'s).
+  Point point(const EP2& p) { return points_[std::size_t(id_of(p))]; }
 
   // Exactly decided predicates: interval first, exact rationals when the interval does not
   // decide. Only inside an upward-rounding scope (IVU arithmetic, see exact_rational.h).
@@ -130,11 +132,22 @@ struct WindingFaces {
   std::size_t curves = 0, edges = 0;  // curves given, edges of the arrangement (faces not joined)
 };
 
+// A point strictly inside the receiver and on no curve, with its shadow winding (the number of
+// shadows that hold it). With one, winding_faces takes the receiver windings from the unbounded
+// face and the shadow windings from the seed's face by a walk that stays where the receiver
+// winding is not 0: the curves that meet no such face may then be left out (the receiver, whose
+// inside must be connected, is not crossed by them).
+struct WindingSeed {
+  EP2 point;
+  int shadow = 0;
+};
+
 // The pieces of the arrangement of `curves`: its faces labelled by the winding numbers of a
-// breadth-first walk from the unbounded face (shadow 0, receiver 0): Outside where the receiver
-// winding is 0, Visible where also the shadow winding is 0, Hidden elsewhere; the bounded faces of
-// one label joined across the edges between them, each piece's boundary traced along the edges
-// between labels (in the order of their first faces; rings from no particular vertex).
-void winding_faces(const std::vector<WCurve>& curves, WindingFaces& out);
+// breadth-first walk from the unbounded face (shadow 0, receiver 0), or with a seed as said
+// above: Outside where the receiver winding is 0, Visible where also the shadow winding is 0,
+// Hidden elsewhere; the bounded faces of one label joined across the edges between them, each
+// piece's boundary traced along the edges between labels (in the order of their first faces;
+// rings from no particular vertex).
+void winding_faces(const std::vector<WCurve>& curves, WindingFaces& out, const std::optional<WindingSeed>& seed = std::nullopt);
 
 }  // namespace vkd::exact_detail

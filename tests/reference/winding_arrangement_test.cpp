@@ -116,9 +116,9 @@ std::vector<Face> plain_faces(const std::vector<WCurve>& in, std::size_t& edges)
 // value is asked for, so that crossings not yet evaluated are lazy recipe points whose exact
 // value is then computed through the object.
 std::vector<Face> filtered_faces(const std::vector<WCurve>& in, std::size_t& edges, std::size_t* exact_evaluations = nullptr,
-                                 bool objects_first = false) {
+                                 bool objects_first = false, const std::optional<WindingSeed>& seed = std::nullopt) {
   WindingFaces wf;
-  winding_faces(in, wf);
+  winding_faces(in, wf, seed);
   edges = wf.edges;
   if (exact_evaluations) *exact_evaluations = wf.points.exact_evaluations();  // the sweep's, before the output's
   if (objects_first)
@@ -284,4 +284,68 @@ TEST_CASE("winding arrangement: the filtered faces equal the plain exact arrange
   CHECK(compared == 400);
   CHECK(nonempty > 200);
   CHECK(with_fallback > 50);  // the scenes do exercise the exact fallbacks
+}
+
+// The seeded labelling (WindingSeed: shadow windings from a point of known winding, by a walk that
+// stays inside the receiver) with the shadow curves that lie wholly on the far side of one of the
+// receiver rectangle's edge lines left out: the same faces inside the receiver as the plain
+// arrangement of every curve. The seed's winding is counted independently, by the crossings of a
+// ray (exact rationals).
+TEST_CASE("winding arrangement: a seed inside the receiver, the curves that miss it left out, gives the plain faces inside",
+          "[reference][arrangement]") {
+  std::mt19937_64 g(20261219);
+  std::size_t compared = 0, dropped_some = 0, hidden_seeds = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::string text;
+    std::vector<WCurve> cs = random_scene(g, text);
+    if ((cs.size() - 4) % 3 != 0) continue;  // a lone segment (not a closed shadow): no winding to count
+    CAPTURE(trial, text);
+    Ring rect;
+    for (std::size_t k = 0; k < 4; ++k) rect.push_back(q2(cs[k].a));
+    const Q x0 = rect[0][0], y0 = rect[0][1], x1 = rect[2][0], y1 = rect[2][1];
+    // A seed strictly inside, on no shadow curve's line.
+    auto orient = [](const QP2& a, const QP2& b, const QP2& c) {
+      return sgn((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+    };
+    std::optional<QP2> seed;
+    for (int t = 0; t < 50 && !seed; ++t) {
+      const Q u = rat(1 + int(g() % 95), 97), v = rat(1 + int(g() % 95), 97);
+      const QP2 c{x0 + (x1 - x0) * u, y0 + (y1 - y0) * v};
+      bool on = false;
+      for (std::size_t k = 4; k < cs.size() && !on; ++k) on = orient(q2(cs[k].a), q2(cs[k].b), c) == 0;
+      if (!on) seed = c;
+    }
+    if (!seed) continue;
+    // Its shadow winding: signed crossings of the ray to its right (Sunday's rule).
+    int w = 0;
+    for (std::size_t k = 4; k < cs.size(); ++k) {
+      const QP2 a = q2(cs[k].a), b = q2(cs[k].b);
+      if (a[1] <= (*seed)[1] && (*seed)[1] < b[1] && orient(a, b, *seed) > 0) w += cs[k].w.shadow;
+      if (b[1] <= (*seed)[1] && (*seed)[1] < a[1] && orient(a, b, *seed) < 0) w -= cs[k].w.shadow;
+    }
+    hidden_seeds += w > 0;
+    std::vector<WCurve> kept(cs.begin(), cs.begin() + 4);
+    for (std::size_t k = 4; k < cs.size(); ++k) {
+      const QP2 a = q2(cs[k].a), b = q2(cs[k].b);
+      const bool misses = (a[0] < x0 && b[0] < x0) || (a[0] > x1 && b[0] > x1) || (a[1] < y0 && b[1] < y0) || (a[1] > y1 && b[1] > y1);
+      if (!misses) kept.push_back(cs[k]);
+    }
+    dropped_some += kept.size() < cs.size();
+    std::size_t e1 = 0, e2 = 0;
+    std::vector<Face> plain = plain_faces(cs, e1);
+    std::vector<Face> seeded = filtered_faces(kept, e2, nullptr, trial % 2 == 1, WindingSeed{EP2(EK::FT((*seed)[0]), EK::FT((*seed)[1])), w});
+    auto inside = [](std::vector<Face> fs) {
+      fs.erase(std::remove_if(fs.begin(), fs.end(), [](const Face& f) { return f.region == Region::Outside; }), fs.end());
+      return fs;
+    };
+    plain = inside(plain);
+    seeded = inside(seeded);
+    CAPTURE((*seed)[0], (*seed)[1], w, describe(plain), describe(seeded));
+    REQUIRE(plain == seeded);
+    ++compared;
+  }
+  INFO("scenes " << compared << ", with curves left out " << dropped_some << ", seeds in a shadow " << hidden_seeds);
+  CHECK(compared > 150);
+  CHECK(dropped_some > 50);
+  CHECK(hidden_seeds > 30);
 }
