@@ -718,7 +718,7 @@ struct ExactReference::Impl {
     }
     std::vector<WCurve> curves;
     std::map<ShadowSet::Key, EP2> canon;  // one object per viewpoint-independent point across the sets
-    auto receiver_edge = [&](const EP2& a, const EP2& b) { curves.push_back({a, b, Winding{0, 1}}); };  // inside on its left
+    auto receiver_edge = [&](const EP2& a, const EP2& b) { curves.push_back({a, b, Winding{0, 1}, std::nullopt}); };  // inside on its left
     if (within) {
       canon = within->canon;
       for (const auto& e : within->edges) receiver_edge(e.first, e.second);
@@ -749,6 +749,10 @@ struct ExactReference::Impl {
       if (w >= 0) {
         seed = WindingSeed{c, w};
         const std::array<double, 4>& b = r.cover_box;
+        // The rest are trimmed to the cover's box widened by a power of two near 1/256 of its
+        // extent (their ends then stay clear of the receiver's edges): nothing inside changes.
+        const double m = std::ldexp(1.0, std::ilogb(std::max(b[1] - b[0], b[3] - b[2])) - 8);
+        const std::array<double, 4> trim{b[0] - m, b[1] + m, b[2] - m, b[3] + m};  // x - m <= x, x + m >= x
         std::vector<IV2> ring_iv;
         for (const auto& p : r.ring) ring_iv.push_back({ivu(p[0]), ivu(p[1])});
         std::size_t k = 0;
@@ -768,6 +772,7 @@ struct ExactReference::Impl {
           }
           if (misses) continue;
           if (k != i) curves[k] = std::move(curves[i]);
+          if (curves[k].w.receiver == 0) trim_to_rectangle(curves[k], trim);
           ++k;
         }
         curves.resize(k);

@@ -58,6 +58,13 @@ class RecipeCoordinate final : public CGAL::Lazy_exact_nt_rep<mpq_class> {
   int c_;
 };
 
+/// A point's exact value as rationals (evaluating it if it is lazy; CGAL's lazy evaluation
+/// assumes rounding to nearest).
+inline QP2 exact_of(const EP2& p) {
+  const auto& e = CGAL::exact(p);
+  return QP2{mpq_class(e.x()), mpq_class(e.y())};
+}
+
 /// The point whose coordinates lie in the intervals x and y (each must hold the exact value)
 /// and whose exact value `compute` gives, when some predicate or integration asks for it.
 inline EP2 recipe_point(const IVU& x, const IVU& y, std::function<QP2()> compute) {

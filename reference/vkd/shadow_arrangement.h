@@ -104,7 +104,7 @@ struct ShadowSet {
     for (const auto& e : net) {
       if (e.second == 0) continue;
       const EP2 &a = obj(e.first.first), &b = obj(e.first.second);
-      out.push_back({a, b, Winding{e.second, 0}});  // e.second edges a->b, interior on their left
+      out.push_back({a, b, Winding{e.second, 0}, std::nullopt});  // e.second edges a->b, interior on their left
     }
   }
 };

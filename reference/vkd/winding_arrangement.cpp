@@ -37,11 +37,6 @@ std::optional<int> certain_sign(const IVU& a) {
   return std::nullopt;
 }
 
-QP2 exact_of(const EP2& p) {
-  const auto& e = CGAL::exact(p);
-  return QP2{mpq_class(e.x()), mpq_class(e.y())};
-}
-
 // The crossing of the lines a0 a1 and b0 b1 (not parallel), exactly: in homogeneous integer
 // coordinates (a point (X, Y, W) is (X / W, Y / W); the line through two points and the point of
 // two lines are cross products), then one gcd per coordinate.
@@ -63,6 +58,41 @@ QP2 crossing_value(const QP2& a0, const QP2& a1, const QP2& b0, const QP2& b1) {
 }
 
 }  // namespace
+
+void trim_to_rectangle(WCurve& c, const std::array<double, 4>& r) {
+  const EP2 A = c.a, B = c.b;
+  const auto &a0 = CGAL::approx(A), &b0 = CGAL::approx(B);
+  std::array<IVU, 2> ia{a0.x(), a0.y()}, ib{b0.x(), b0.y()};
+  const std::array<IVU, 2> A_iv = ia, B_iv = ib;
+  bool moved = false;
+  for (int k = 0; k < 4; ++k) {
+    const int ax = k / 2, o = 1 - ax;
+    const double bound = r[std::size_t(k)];
+    auto out = [&](const std::array<IVU, 2>& p) { return k % 2 == 0 ? p[ax].sup() < bound : p[ax].inf() > bound; };
+    auto in = [&](const std::array<IVU, 2>& p) { return k % 2 == 0 ? p[ax].inf() > bound : p[ax].sup() < bound; };
+    const bool a_out = out(ia) && in(ib), b_out = out(ib) && in(ia);
+    if (!a_out && !b_out) continue;
+    const IVU d = B_iv[ax] - A_iv[ax];
+    if (!(d.inf() > 0 || d.sup() < 0)) continue;
+    const IVU u = A_iv[o] + (IVU(bound) - A_iv[ax]) * (B_iv[o] - A_iv[o]) / d;
+    // The cut lies between the current ends.
+    const double lo = std::max(u.inf(), std::min(ia[o].inf(), ib[o].inf())), hi = std::min(u.sup(), std::max(ia[o].sup(), ib[o].sup()));
+    std::array<IVU, 2> p;
+    p[ax] = IVU(bound);
+    p[o] = IVU(lo, hi);
+    const EP2 q = recipe_point(p[0], p[1], [A, B, bound, ax, o] {
+      const QP2 a = exact_of(A), b = exact_of(B);
+      QP2 e;
+      e[ax] = mpq_class(bound);
+      e[o] = a[o] + (e[ax] - a[ax]) * (b[o] - a[o]) / (b[ax] - a[ax]);
+      return e;
+    });
+    if (a_out) c.a = q, ia = p;
+    else c.b = q, ib = p;
+    moved = true;
+  }
+  if (moved) c.line.emplace(A, B);
+}
 
 int WindingContext::id_of(const EP2& p) {
   const CGAL::Handle::Id_type key = static_cast<const CGAL::Handle&>(p).id();  // the representation: one per object
@@ -92,7 +122,14 @@ std::vector<WindingContext::Curve> WindingContext::add(const std::vector<WCurve>
       w = {-w.shadow, -w.receiver};
     }
     const int s = int(seg_ends_.size());
-    seg_ends_.push_back({a.id, b.id});
+    if (c.line) {  // the line's points, left to right like the curve's ends (the line holds both)
+      Point p = points_[std::size_t(id_of(c.line->first))];
+      Point q = points_[std::size_t(id_of(c.line->second))];
+      if (compare_xy(p, q) == CGAL::LARGER) std::swap(p, q);
+      seg_ends_.push_back({p.id, q.id});
+    } else {
+      seg_ends_.push_back({a.id, b.id});
+    }
     seg_vertical_.push_back(compare_x(a, b) == CGAL::EQUAL);
     out.push_back({a, b, s, w});
   }

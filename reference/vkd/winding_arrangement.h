@@ -45,9 +45,14 @@ struct FaceLabel {
 
 // An input segment from a to b whose winding increments `w` hold when it is directed a -> b.
 // Points are compared as objects first: the very same EP2 object is the same point.
+// `line`: two other points of the segment's supporting line when its ends are not the best ones
+// to compute with (a piece of a longer segment, cut: its ends lie exactly on the line of the
+// whole one, whose points are shorter rationals); every predicate on the segment's line and
+// every crossing is then computed from them.
 struct WCurve {
   EP2 a, b;
   Winding w;
+  std::optional<std::pair<EP2, EP2>> line;
 };
 
 // The points, segments and exact fallbacks of one arrangement (one thread). A point is an id:
@@ -60,7 +65,9 @@ class WindingContext {
     IVU x, y;
     int id = -1;
   };
-  // An x-monotone piece of input segment `seg` between its points l < r (lexicographically).
+  // An x-monotone piece of input segment `seg` between its points l < r (lexicographically);
+  // the segment's supporting line is the one through its line points (its own ends, or the
+  // input's `line`).
   struct Curve {
     Point l, r;
     int seg = -1;
@@ -111,7 +118,7 @@ class WindingContext {
   std::vector<Point> points_;
   std::vector<std::array<int, 2>> crossing_of_;  // per id: the two segments, or (-1, -1) for an input point
   std::vector<std::optional<QP2>> exact_;
-  std::vector<std::array<int, 2>> seg_ends_;     // per segment: the ids of its left and right ends
+  std::vector<std::array<int, 2>> seg_ends_;     // per segment: the ids of its line points, left to right
   std::vector<char> seg_vertical_;
   std::unordered_map<std::ptrdiff_t, int> by_object_;  // by the EP2's representation (CGAL::Handle::id)
   std::unordered_map<std::uint64_t, int> by_crossing_;
@@ -131,6 +138,14 @@ struct WindingFaces {
   std::vector<WindingFace> faces;
   std::size_t curves = 0, edges = 0;  // curves given, edges of the arrangement (faces not joined)
 };
+
+// Trims the segment c to the rectangle [r0, r1] x [r2, r3]: each end that lies certainly
+// outside a side while the other lies certainly inside it moves onto that side (decided in
+// intervals; an undecided end stays). A moved end is a recipe point of the segment's line (its
+// interval now, its rational from the segment's ends only if asked for), and the curve keeps the
+// whole segment's line (WCurve::line). Only inside an upward-rounding scope (the intervals).
+// r: x lo, x hi, y lo, y hi.
+void trim_to_rectangle(WCurve& c, const std::array<double, 4>& r);
 
 // A point strictly inside the receiver and on no curve, with its shadow winding (the number of
 // shadows that hold it). With one, winding_faces takes the receiver windings from the unbounded

@@ -219,7 +219,7 @@ std::vector<WCurve> random_scene(std::mt19937_64& g, std::string& text) {
   std::vector<WCurve> cs;
   std::ostringstream os;
   auto add = [&](const EP2& a, const EP2& b, Winding w) {
-    cs.push_back({a, b, w});
+    cs.push_back({a, b, w, std::nullopt});
     os << "(" << CGAL::exact(a) << ")->(" << CGAL::exact(b) << ") w " << w.shadow << "," << w.receiver << "\n";
   };
   int x0 = K(g) % 4, y0 = K(g) % 4, x1 = 4 + K(g) % 5, y1 = 4 + K(g) % 5;
@@ -288,13 +288,13 @@ TEST_CASE("winding arrangement: the filtered faces equal the plain exact arrange
 
 // The seeded labelling (WindingSeed: shadow windings from a point of known winding, by a walk that
 // stays inside the receiver) with the shadow curves that lie wholly on the far side of one of the
-// receiver rectangle's edge lines left out: the same faces inside the receiver as the plain
-// arrangement of every curve. The seed's winding is counted independently, by the crossings of a
+// receiver rectangle's edge lines left out and the others trimmed to a wider rectangle: the same
+// faces inside the receiver as the plain arrangement of every curve. The seed's winding is counted independently, by the crossings of a
 // ray (exact rationals).
 TEST_CASE("winding arrangement: a seed inside the receiver, the curves that miss it left out, gives the plain faces inside",
           "[reference][arrangement]") {
   std::mt19937_64 g(20261219);
-  std::size_t compared = 0, dropped_some = 0, hidden_seeds = 0;
+  std::size_t compared = 0, dropped_some = 0, hidden_seeds = 0, trimmed = 0;
   for (int trial = 0; trial < 300; ++trial) {
     std::string text;
     std::vector<WCurve> cs = random_scene(g, text);
@@ -324,11 +324,18 @@ TEST_CASE("winding arrangement: a seed inside the receiver, the curves that miss
       if (b[1] <= (*seed)[1] && (*seed)[1] < a[1] && orient(a, b, *seed) < 0) w -= cs[k].w.shadow;
     }
     hidden_seeds += w > 0;
+    // The rest trimmed to a rectangle a quarter wider on each side (trim_to_rectangle: their
+    // ends outside it moved onto it, on the same lines).
     std::vector<WCurve> kept(cs.begin(), cs.begin() + 4);
+    const std::array<double, 4> wider{x0.get_d() - 0.25, x1.get_d() + 0.25, y0.get_d() - 0.25, y1.get_d() + 0.25};
     for (std::size_t k = 4; k < cs.size(); ++k) {
       const QP2 a = q2(cs[k].a), b = q2(cs[k].b);
       const bool misses = (a[0] < x0 && b[0] < x0) || (a[0] > x1 && b[0] > x1) || (a[1] < y0 && b[1] < y0) || (a[1] > y1 && b[1] > y1);
-      if (!misses) kept.push_back(cs[k]);
+      if (misses) continue;
+      kept.push_back(cs[k]);
+      CGAL::Protect_FPU_rounding<true> upward;
+      trim_to_rectangle(kept.back(), wider);
+      trimmed += bool(kept.back().line);
     }
     dropped_some += kept.size() < cs.size();
     std::size_t e1 = 0, e2 = 0;
@@ -344,8 +351,10 @@ TEST_CASE("winding arrangement: a seed inside the receiver, the curves that miss
     REQUIRE(plain == seeded);
     ++compared;
   }
-  INFO("scenes " << compared << ", with curves left out " << dropped_some << ", seeds in a shadow " << hidden_seeds);
+  INFO("scenes " << compared << ", with curves left out " << dropped_some << ", seeds in a shadow " << hidden_seeds
+                  << ", curves trimmed " << trimmed);
   CHECK(compared > 150);
+  CHECK(trimmed > 100);
   CHECK(dropped_some > 50);
   CHECK(hidden_seeds > 30);
 }
