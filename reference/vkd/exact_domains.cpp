@@ -718,7 +718,11 @@ struct ExactReference::Impl {
     }
     std::vector<WCurve> curves;
     std::map<ShadowSet::Key, EP2> canon;  // one object per viewpoint-independent point across the sets
-    auto receiver_edge = [&](const EP2& a, const EP2& b) { curves.push_back({a, b, Winding{0, 1}, std::nullopt}); };  // inside on its left
+    // A receiver's own ring is also the fence of a seeded walk (below); an earlier region is not
+    // (it need not be connected).
+    auto receiver_edge = [&](const EP2& a, const EP2& b) {  // inside on its left
+      curves.push_back({a, b, Winding{0, 1, within ? 0 : 1}, std::nullopt});
+    };
     if (within) {
       canon = within->canon;
       for (const auto& e : within->edges) receiver_edge(e.first, e.second);
@@ -727,52 +731,94 @@ struct ExactReference::Impl {
       for (const auto& p : r.ring) ring.push_back(ep2(p));
       for (std::size_t k = 0; k < ring.size(); ++k) receiver_edge(ring[k], ring[(k + 1) % ring.size()]);
     }
+    const std::size_t receiver_curves = curves.size();
     for (const ShadowSet* s : sets) s->curves(curves, canon);
-    // On a receiver of its own (no earlier region: its inside is convex, so connected), with a
-    // seed of known shadow winding inside it (the ring's centre, unless it lies on a shadow's
-    // boundary): the shadow curves that certainly miss the receiver (the cover's box, or the far
-    // side of one of the ring's edge lines, in intervals) are left out. Their crossings outside
-    // the receiver were about half of all edges on the Sponza sets (the floor set's first query:
-    // 2,689 edges -> 1,778).
+    // With a seed of known shadow winding (WindingSeed) in a convex fence that holds all that
+    // matters, the shadow curves that certainly miss the fence are left out and the others are
+    // trimmed to a box around it: their crossings outside it were about half of all edges on the
+    // Sponza sets (the floor set's first query: 2,689 edges -> 1,592). The fence: a receiver's own
+    // ring (the seed its centre), or, on an earlier region, a rectangle around that region (the
+    // seed its centre, not on the region's boundary); no seed where it lies on a shadow's boundary.
     std::optional<WindingSeed> seed;
-    if (!within && r.filters) {
-      const EP2 c = ep2(r.centre);
+    if (r.filters) {
+      std::array<double, 4> b;  // a box that holds the fence
+      QP2 centre;
+      std::vector<IV2> fence_iv;  // the fence's corners as intervals (counter-clockwise)
+      bool ok = true;
+      if (within) {
+        b = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+        for (const auto& e : within->edges)
+          for (const EP2* p : {&e.first, &e.second}) {
+            const auto& a = CGAL::approx(*p);
+            b[0] = std::min(b[0], a.x().inf()), b[1] = std::max(b[1], a.x().sup());
+            b[2] = std::min(b[2], a.y().inf()), b[3] = std::max(b[3], a.y().sup());
+          }
+        ok = b[0] < b[1] && b[2] < b[3];
+        if (ok) {
+          // Widened by a power of two near 1/256 of its extent, clear of the region's edges.
+          const double m = std::ldexp(1.0, std::ilogb(std::max(b[1] - b[0], b[3] - b[2])) - 8);
+          b = {b[0] - m, b[1] + m, b[2] - m, b[3] + m};  // x - m <= x, x + m >= x
+          centre = {(Q(b[0]) + b[1]) / 2, (Q(b[2]) + b[3]) / 2};
+          fence_iv = {{IVU(b[0]), IVU(b[2])}, {IVU(b[1]), IVU(b[2])}, {IVU(b[1]), IVU(b[3])}, {IVU(b[0]), IVU(b[3])}};
+          // The centre on no edge of the region (on none of their lines, to be simple).
+          const EP2 c = ep2(centre);
+          const auto& ci = CGAL::approx(c);
+          for (std::size_t i = 0; i < receiver_curves && ok; ++i) {
+            const auto &p = CGAL::approx(curves[i].a), &q = CGAL::approx(curves[i].b);
+            bool decided;
+            {
+              CGAL::Protect_FPU_rounding<true> upward;
+              const IVU o = (q.x() - p.x()) * (ci.y() - p.y()) - (q.y() - p.y()) * (ci.x() - p.x());
+              decided = o.inf() > 0 || o.sup() < 0;
+            }
+            ok = decided || CGAL::orientation(curves[i].a, curves[i].b, c) != CGAL::COLLINEAR;
+          }
+        }
+      } else {
+        b = r.cover_box;
+        centre = r.centre;
+        for (const auto& p : r.ring) fence_iv.push_back({ivu(p[0]), ivu(p[1])});
+      }
+      const EP2 c = ep2(centre);
       int w = 0;
       for (const ShadowSet* s : sets) {
-        const std::optional<int> ws = s->winding_at(c);
+        const std::optional<int> ws = ok ? s->winding_at(c) : std::nullopt;
         if (!ws) {
-          w = -1;
+          ok = false;
           break;
         }
         w += *ws;
       }
-      if (w >= 0) {
+      if (ok) {
         seed = WindingSeed{c, w};
-        const std::array<double, 4>& b = r.cover_box;
-        // The rest are trimmed to the cover's box widened by a power of two near 1/256 of its
-        // extent (their ends then stay clear of the receiver's edges): nothing inside changes.
+        if (within) {  // the rectangle's sides as fence curves (exact doubles)
+          const std::array<EP2, 4> corner{EP2(EFT(b[0]), EFT(b[2])), EP2(EFT(b[1]), EFT(b[2])), EP2(EFT(b[1]), EFT(b[3])),
+                                          EP2(EFT(b[0]), EFT(b[3]))};
+          for (std::size_t k = 0; k < 4; ++k) curves.push_back({corner[k], corner[(k + 1) % 4], Winding{0, 0, 1}, std::nullopt});
+        }
+        // The shadow curves trimmed to the box widened by a power of two near 1/256 of its extent
+        // (their ends then stay clear of the fence's edges): nothing inside the fence changes.
         const double m = std::ldexp(1.0, std::ilogb(std::max(b[1] - b[0], b[3] - b[2])) - 8);
         const std::array<double, 4> trim{b[0] - m, b[1] + m, b[2] - m, b[3] + m};  // x - m <= x, x + m >= x
-        std::vector<IV2> ring_iv;
-        for (const auto& p : r.ring) ring_iv.push_back({ivu(p[0]), ivu(p[1])});
         std::size_t k = 0;
         CGAL::Protect_FPU_rounding<true> upward;
         for (std::size_t i = 0; i < curves.size(); ++i) {
           const WCurve& cv = curves[i];
+          const bool shadow_only = cv.w.receiver == 0 && cv.w.fence == 0;
           const auto &p = CGAL::approx(cv.a), &q = CGAL::approx(cv.b);
-          bool misses = cv.w.receiver == 0 &&
+          bool misses = shadow_only &&
                         ((p.x().sup() < b[0] && q.x().sup() < b[0]) || (p.x().inf() > b[1] && q.x().inf() > b[1]) ||
                          (p.y().sup() < b[2] && q.y().sup() < b[2]) || (p.y().inf() > b[3] && q.y().inf() > b[3]));
-          // Or both ends certainly on the outer side of one edge line of the (convex) ring.
-          for (std::size_t e = 0; e < ring_iv.size() && cv.w.receiver == 0 && !misses; ++e) {
-            const IV2 &u = ring_iv[e], &v = ring_iv[(e + 1) % ring_iv.size()];
+          // Or both ends certainly on the outer side of one edge line of the (convex) fence.
+          for (std::size_t e = 0; e < fence_iv.size() && shadow_only && !misses; ++e) {
+            const IV2 &u = fence_iv[e], &v = fence_iv[(e + 1) % fence_iv.size()];
             const IVU op = (v[0] - u[0]) * (p.y() - u[1]) - (v[1] - u[1]) * (p.x() - u[0]);
             const IVU oq = (v[0] - u[0]) * (q.y() - u[1]) - (v[1] - u[1]) * (q.x() - u[0]);
             misses = op.sup() < 0 && oq.sup() < 0;
           }
           if (misses) continue;
           if (k != i) curves[k] = std::move(curves[i]);
-          if (curves[k].w.receiver == 0) trim_to_rectangle(curves[k], trim);
+          if (shadow_only) trim_to_rectangle(curves[k], trim);
           ++k;
         }
         curves.resize(k);

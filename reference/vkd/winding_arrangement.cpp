@@ -119,7 +119,7 @@ std::vector<WindingContext::Curve> WindingContext::add(const std::vector<WCurve>
     Winding w = c.w;
     if (k == CGAL::LARGER) {
       std::swap(a, b);
-      w = {-w.shadow, -w.receiver};
+      w = -w;
     }
     const int s = int(seg_ends_.size());
     if (c.line) {  // the line's points, left to right like the curve's ends (the line holds both)
@@ -478,11 +478,12 @@ void winding_faces(const std::vector<WCurve>& in, WindingFaces& out, const std::
       L.region = region_of(L);
     });
   } else {
-    // The receiver windings from the unbounded face (the receiver's boundary is whole; a face is
-    // marked Outside once reached), then the shadow windings from the seed's face, inside the
-    // receiver only.
+    // The receiver and fence windings from the unbounded face (their boundaries are whole; a face
+    // is marked Outside once reached), then the shadow windings from the seed's face, inside the
+    // fence only.
     walk(arr.unbounded_face(), unset, [&](FaceLabel& L, const FaceLabel& from, const Winding& w, int sgn) {
       L.receiver = from.receiver + sgn * w.receiver;
+      L.fence = from.fence + sgn * w.fence;
       L.region = Region::Outside;
     });
     Arr::Face_handle start;
@@ -490,9 +491,11 @@ void winding_faces(const std::vector<WCurve>& in, WindingFaces& out, const std::
     for (auto v = arr.vertices_begin(); v != arr.vertices_end() && !found; ++v)
       if (v->is_isolated() && v->point().id == seed_id) start = v->face(), found = true;
     if (!found) throw std::logic_error("winding arrangement: the seed is not an isolated point");
-    for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
-      if (f->data().receiver != 0) f->data().region = Region::Unset;
-    if (start->data().receiver == 0) throw std::logic_error("winding arrangement: the seed is outside the receiver");
+    for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
+      if (f->data().fence != 0) f->data().region = Region::Unset;
+      else if (f->data().receiver != 0) throw std::logic_error("winding arrangement: a face of the receiver outside the fence");
+    }
+    if (start->data().fence == 0) throw std::logic_error("winding arrangement: the seed is outside the fence");
     start->data().shadow = seed->shadow;
     start->data().region = region_of(start->data());
     walk(start, unset, [&](FaceLabel& L, const FaceLabel& from, const Winding& w, int sgn) {
@@ -500,7 +503,7 @@ void winding_faces(const std::vector<WCurve>& in, WindingFaces& out, const std::
       L.region = region_of(L);
     });
     for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
-      if (f->data().region == Region::Unset) throw std::logic_error("winding arrangement: a face inside the receiver not reached from the seed");
+      if (f->data().region == Region::Unset) throw std::logic_error("winding arrangement: a face inside the fence not reached from the seed");
   }
   // The pieces: the faces of one region joined across the edges between them (each group one
   // whole piece; CGAL's remove_edge on each such edge would merge them one by one, relinking

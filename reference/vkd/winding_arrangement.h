@@ -30,15 +30,19 @@ using IVU = CGAL::Interval_nt<false>;  // unprotected: only inside an upward-rou
 
 // Winding increments carried by an arrangement curve: crossing the curve, directed from its
 // lexicographically smaller end to its larger one, from its right side to its left side adds
-// `shadow` to the number of shadows and `receiver` to the receiver's winding number.
+// `shadow` to the number of shadows, `receiver` to the receiver's winding number and `fence` to
+// that of the convex region a seeded walk stays in (WindingSeed).
 struct Winding {
-  int shadow = 0, receiver = 0;
-  bool operator==(const Winding& o) const { return shadow == o.shadow && receiver == o.receiver; }
+  int shadow = 0, receiver = 0, fence = 0;
+  bool operator==(const Winding& o) const { return shadow == o.shadow && receiver == o.receiver && fence == o.fence; }
 };
-inline Winding operator+(const Winding& a, const Winding& b) { return {a.shadow + b.shadow, a.receiver + b.receiver}; }
+inline Winding operator+(const Winding& a, const Winding& b) {
+  return {a.shadow + b.shadow, a.receiver + b.receiver, a.fence + b.fence};
+}
+inline Winding operator-(const Winding& a) { return {-a.shadow, -a.receiver, -a.fence}; }
 enum class Region { Unset, Outside, Visible, Hidden };
 struct FaceLabel {
-  int shadow = 0, receiver = 0;
+  int shadow = 0, receiver = 0, fence = 0;
   Region region = Region::Unset;
   int group = -1;  // winding_faces: the face's index, then its piece's
 };
@@ -147,11 +151,12 @@ struct WindingFaces {
 // r: x lo, x hi, y lo, y hi.
 void trim_to_rectangle(WCurve& c, const std::array<double, 4>& r);
 
-// A point strictly inside the receiver and on no curve, with its shadow winding (the number of
-// shadows that hold it). With one, winding_faces takes the receiver windings from the unbounded
-// face and the shadow windings from the seed's face by a walk that stays where the receiver
-// winding is not 0: the curves that meet no such face may then be left out (the receiver, whose
-// inside must be connected, is not crossed by them).
+// A point strictly inside the fence (the region of fence winding 1: convex, so that its inside is
+// connected, and holding every face of receiver winding other than 0) and on no curve, with its
+// shadow winding (the number of shadows that hold it). With one, winding_faces takes the receiver
+// and fence windings from the unbounded face and the shadow windings from the seed's face by a
+// walk that stays inside the fence: the curves that meet no face inside it may then be left out,
+// and those that reach out of it may be cut short outside it.
 struct WindingSeed {
   EP2 point;
   int shadow = 0;

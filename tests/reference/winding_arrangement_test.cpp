@@ -62,7 +62,7 @@ std::vector<Face> plain_faces(const std::vector<WCurve>& in, std::size_t& edges)
   for (const WCurve& c : in) {
     const CGAL::Comparison_result k = CGAL::compare_xy(c.a, c.b);
     if (k == CGAL::EQUAL) continue;
-    const Winding w = k == CGAL::SMALLER ? c.w : Winding{-c.w.shadow, -c.w.receiver};
+    const Winding w = k == CGAL::SMALLER ? c.w : -c.w;
     cs.emplace_back(EK::Segment_2(c.a, c.b), w);
   }
   PlainArr arr;
@@ -287,9 +287,10 @@ TEST_CASE("winding arrangement: the filtered faces equal the plain exact arrange
 }
 
 // The seeded labelling (WindingSeed: shadow windings from a point of known winding, by a walk that
-// stays inside the receiver) with the shadow curves that lie wholly on the far side of one of the
-// receiver rectangle's edge lines left out and the others trimmed to a wider rectangle: the same
-// faces inside the receiver as the plain arrangement of every curve. The seed's winding is counted independently, by the crossings of a
+// stays inside the fence: the receiver rectangle, or a wider rectangle of its own curves) with the
+// shadow curves that lie wholly on the far side of one of the fence's edge lines left out and the
+// others trimmed to a wider rectangle: the same faces inside the receiver as the plain
+// arrangement of every curve. The seed's winding is counted independently, by the crossings of a
 // ray (exact rationals).
 TEST_CASE("winding arrangement: a seed inside the receiver, the curves that miss it left out, gives the plain faces inside",
           "[reference][arrangement]") {
@@ -302,8 +303,12 @@ TEST_CASE("winding arrangement: a seed inside the receiver, the curves that miss
     CAPTURE(trial, text);
     Ring rect;
     for (std::size_t k = 0; k < 4; ++k) rect.push_back(q2(cs[k].a));
-    const Q x0 = rect[0][0], y0 = rect[0][1], x1 = rect[2][0], y1 = rect[2][1];
-    // A seed strictly inside, on no shadow curve's line.
+    // The fence: the receiver rectangle itself, or (every other trial, as on an earlier region) a
+    // rectangle an eighth wider on each side, of its own curves.
+    const bool own_fence = trial % 2 == 0;
+    const double grow = own_fence ? 0 : 0.125;
+    const Q x0 = rect[0][0] - grow, y0 = rect[0][1] - grow, x1 = rect[2][0] + grow, y1 = rect[2][1] + grow;
+    // A seed strictly inside the fence, on no curve's line.
     auto orient = [](const QP2& a, const QP2& b, const QP2& c) {
       return sgn((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
     };
@@ -312,7 +317,7 @@ TEST_CASE("winding arrangement: a seed inside the receiver, the curves that miss
       const Q u = rat(1 + int(g() % 95), 97), v = rat(1 + int(g() % 95), 97);
       const QP2 c{x0 + (x1 - x0) * u, y0 + (y1 - y0) * v};
       bool on = false;
-      for (std::size_t k = 4; k < cs.size() && !on; ++k) on = orient(q2(cs[k].a), q2(cs[k].b), c) == 0;
+      for (std::size_t k = own_fence ? 4 : 0; k < cs.size() && !on; ++k) on = orient(q2(cs[k].a), q2(cs[k].b), c) == 0;
       if (!on) seed = c;
     }
     if (!seed) continue;
@@ -324,9 +329,16 @@ TEST_CASE("winding arrangement: a seed inside the receiver, the curves that miss
       if (b[1] <= (*seed)[1] && (*seed)[1] < a[1] && orient(a, b, *seed) < 0) w -= cs[k].w.shadow;
     }
     hidden_seeds += w > 0;
-    // The rest trimmed to a rectangle a quarter wider on each side (trim_to_rectangle: their
-    // ends outside it moved onto it, on the same lines).
     std::vector<WCurve> kept(cs.begin(), cs.begin() + 4);
+    if (own_fence) {
+      for (WCurve& c : kept) c.w.fence = 1;
+    } else {
+      const std::array<EP2, 4> corner{EP2(EK::FT(x0), EK::FT(y0)), EP2(EK::FT(x1), EK::FT(y0)), EP2(EK::FT(x1), EK::FT(y1)),
+                                      EP2(EK::FT(x0), EK::FT(y1))};
+      for (std::size_t k = 0; k < 4; ++k) kept.push_back({corner[k], corner[(k + 1) % 4], Winding{0, 0, 1}, std::nullopt});
+    }
+    // The shadow curves that miss the fence left out, the rest trimmed to a rectangle a quarter
+    // wider on each side (trim_to_rectangle: their ends outside it moved onto it, on the same lines).
     const std::array<double, 4> wider{x0.get_d() - 0.25, x1.get_d() + 0.25, y0.get_d() - 0.25, y1.get_d() + 0.25};
     for (std::size_t k = 4; k < cs.size(); ++k) {
       const QP2 a = q2(cs[k].a), b = q2(cs[k].b);
@@ -337,10 +349,10 @@ TEST_CASE("winding arrangement: a seed inside the receiver, the curves that miss
       trim_to_rectangle(kept.back(), wider);
       trimmed += bool(kept.back().line);
     }
-    dropped_some += kept.size() < cs.size();
+    dropped_some += kept.size() < cs.size() + (own_fence ? 0 : 4);
     std::size_t e1 = 0, e2 = 0;
     std::vector<Face> plain = plain_faces(cs, e1);
-    std::vector<Face> seeded = filtered_faces(kept, e2, nullptr, trial % 2 == 1, WindingSeed{EP2(EK::FT((*seed)[0]), EK::FT((*seed)[1])), w});
+    std::vector<Face> seeded = filtered_faces(kept, e2, nullptr, trial % 4 >= 2, WindingSeed{EP2(EK::FT((*seed)[0]), EK::FT((*seed)[1])), w});
     auto inside = [](std::vector<Face> fs) {
       fs.erase(std::remove_if(fs.begin(), fs.end(), [](const Face& f) { return f.region == Region::Outside; }), fs.end());
       return fs;
