@@ -39,18 +39,37 @@ namespace {
 
 using namespace exact_detail;
 
-// A box around a visible region in its receiver's frame (its vertices' interval bounds), as a
-// counter-clockwise polygon of point intervals: it holds the region.
-std::vector<IV2> box_around(const VisibleRegion& g) {
-  double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL};
+// Bounds (x lo, x hi, y lo, y hi) of a visible region in its receiver's frame (its vertices'
+// interval bounds): they hold the region. Empty when they enclose no area.
+std::optional<std::array<double, 4>> region_bounds(const VisibleRegion& g) {
+  std::array<double, 4> b{HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
   for (const auto& e : g.edges)
     for (const EP2* p : {&e.first, &e.second}) {
       const auto& a = CGAL::approx(*p);
-      lo[0] = std::min(lo[0], a.x().inf()), hi[0] = std::max(hi[0], a.x().sup());
-      lo[1] = std::min(lo[1], a.y().inf()), hi[1] = std::max(hi[1], a.y().sup());
+      b[0] = std::min(b[0], a.x().inf()), b[1] = std::max(b[1], a.x().sup());
+      b[2] = std::min(b[2], a.y().inf()), b[3] = std::max(b[3], a.y().sup());
     }
-  if (!(lo[0] < hi[0] && lo[1] < hi[1])) return {};
-  return {{IVU(lo[0]), IVU(lo[1])}, {IVU(hi[0]), IVU(lo[1])}, {IVU(hi[0]), IVU(hi[1])}, {IVU(lo[0]), IVU(hi[1])}};
+  if (!(b[0] < b[1] && b[2] < b[3])) return std::nullopt;
+  return b;
+}
+
+// The same box as a counter-clockwise polygon of point intervals.
+std::vector<IV2> box_polygon(const std::array<double, 4>& b) {
+  return {{IVU(b[0]), IVU(b[2])}, {IVU(b[1]), IVU(b[2])}, {IVU(b[1]), IVU(b[3])}, {IVU(b[0]), IVU(b[3])}};
+}
+
+// A box around a visible region, as box_polygon (empty when it encloses no area).
+std::vector<IV2> box_around(const VisibleRegion& g) {
+  const std::optional<std::array<double, 4>> b = region_bounds(g);
+  return b ? box_polygon(*b) : std::vector<IV2>{};
+}
+
+// The box b widened on every side by a power of two near 1/256 of its extent (so that its sides
+// stay clear of the edges of what it was drawn around). It holds b: x - m with m > 0 rounds to a
+// double <= x, and x + m to one >= x.
+std::array<double, 4> widened(const std::array<double, 4>& b) {
+  const double m = std::ldexp(1.0, std::ilogb(std::max(b[1] - b[0], b[3] - b[2])) - 8);
+  return {b[0] - m, b[1] + m, b[2] - m, b[3] + m};
 }
 
 // The box B(x) in exact rationals: centre, corners and inverse half-widths.
@@ -695,6 +714,84 @@ struct ExactReference::Impl {
     return out;
   }
 
+  // With a seed of known shadow winding (WindingSeed) in a convex fence that holds all that
+  // matters, the shadow curves that certainly miss the fence are left out of `curves` and the others
+  // are trimmed to a box around it: their crossings outside it were about half of all edges on the
+  // Sponza sets (the floor set's first query: 2,689 edges -> 1,592). The fence: a receiver's own
+  // ring (the seed its centre), or, on an earlier region `within`, a rectangle around that region
+  // (the seed its centre, not on the region's boundary), whose four curves are added; no seed (and
+  // `curves` unchanged) where it lies on a shadow's boundary, or on the plain path.
+  // `receiver_curves`: the first curves, the receiver's or the region's boundary.
+  std::optional<WindingSeed> fence(const Receiver& r, const std::vector<const ShadowSet*>& sets, const VisibleRegion* within,
+                                   std::size_t receiver_curves, std::vector<WCurve>& curves) const {
+    if (!r.filters) return std::nullopt;
+    std::array<double, 4> b;  // a box that holds the fence
+    QP2 centre;
+    std::vector<IV2> fence_iv;  // the fence's corners as intervals (counter-clockwise)
+    if (within) {
+      const std::optional<std::array<double, 4>> rb = region_bounds(*within);
+      if (!rb) return std::nullopt;
+      b = widened(*rb);
+      centre = {(Q(b[0]) + b[1]) / 2, (Q(b[2]) + b[3]) / 2};
+      fence_iv = box_polygon(b);
+      // The centre on no edge of the region (on none of their lines, to be simple).
+      const EP2 c = ep2(centre);
+      const auto& ci = CGAL::approx(c);
+      for (std::size_t i = 0; i < receiver_curves; ++i) {
+        const auto &p = CGAL::approx(curves[i].a), &q = CGAL::approx(curves[i].b);
+        bool decided;
+        {
+          CGAL::Protect_FPU_rounding<true> upward;
+          const IVU o = (q.x() - p.x()) * (ci.y() - p.y()) - (q.y() - p.y()) * (ci.x() - p.x());
+          decided = o.inf() > 0 || o.sup() < 0;
+        }
+        if (!decided && CGAL::orientation(curves[i].a, curves[i].b, c) == CGAL::COLLINEAR) return std::nullopt;
+      }
+    } else {
+      b = r.cover_box;
+      centre = r.centre;
+      for (const auto& p : r.ring) fence_iv.push_back({ivu(p[0]), ivu(p[1])});
+    }
+    const EP2 c = ep2(centre);
+    int w = 0;
+    for (const ShadowSet* s : sets) {
+      const std::optional<int> ws = s->winding_at(c);
+      if (!ws) return std::nullopt;
+      w += *ws;
+    }
+    if (within) {  // the rectangle's sides as fence curves (exact doubles)
+      const std::array<EP2, 4> corner{EP2(EFT(b[0]), EFT(b[2])), EP2(EFT(b[1]), EFT(b[2])), EP2(EFT(b[1]), EFT(b[3])),
+                                      EP2(EFT(b[0]), EFT(b[3]))};
+      for (std::size_t k = 0; k < 4; ++k) curves.push_back({corner[k], corner[(k + 1) % 4], Winding{0, 0, 1}, std::nullopt});
+    }
+    // The shadow curves trimmed to the box widened once more (their ends then stay clear of the
+    // fence's edges): nothing inside the fence changes.
+    const std::array<double, 4> trim = widened(b);
+    std::size_t k = 0;
+    CGAL::Protect_FPU_rounding<true> upward;
+    for (std::size_t i = 0; i < curves.size(); ++i) {
+      const WCurve& cv = curves[i];
+      const bool shadow_only = cv.w.receiver == 0 && cv.w.fence == 0;
+      const auto &p = CGAL::approx(cv.a), &q = CGAL::approx(cv.b);
+      bool misses = shadow_only &&
+                    ((p.x().sup() < b[0] && q.x().sup() < b[0]) || (p.x().inf() > b[1] && q.x().inf() > b[1]) ||
+                     (p.y().sup() < b[2] && q.y().sup() < b[2]) || (p.y().inf() > b[3] && q.y().inf() > b[3]));
+      // Or both ends certainly on the outer side of one edge line of the (convex) fence.
+      for (std::size_t e = 0; e < fence_iv.size() && shadow_only && !misses; ++e) {
+        const IV2 &u = fence_iv[e], &v = fence_iv[(e + 1) % fence_iv.size()];
+        const IVU op = (v[0] - u[0]) * (p.y() - u[1]) - (v[1] - u[1]) * (p.x() - u[0]);
+        const IVU oq = (v[0] - u[0]) * (q.y() - u[1]) - (v[1] - u[1]) * (q.x() - u[0]);
+        misses = op.sup() < 0 && oq.sup() < 0;
+      }
+      if (misses) continue;
+      if (k != i) curves[k] = std::move(curves[i]);
+      if (shadow_only) trim_to_rectangle(curves[k], trim);
+      ++k;
+    }
+    curves.resize(k);
+    return WindingSeed{c, w};
+  }
+
   // The parts of receiver r that no shadow of `sets` covers (visible, into `vis`) and, when `hid`
   // is given, the parts that some shadow covers (into `hid`): one arrangement of the receiver's
   // boundary and the surviving shadow edges, faces labelled by winding numbers.
@@ -733,97 +830,7 @@ struct ExactReference::Impl {
     }
     const std::size_t receiver_curves = curves.size();
     for (const ShadowSet* s : sets) s->curves(curves, canon);
-    // With a seed of known shadow winding (WindingSeed) in a convex fence that holds all that
-    // matters, the shadow curves that certainly miss the fence are left out and the others are
-    // trimmed to a box around it: their crossings outside it were about half of all edges on the
-    // Sponza sets (the floor set's first query: 2,689 edges -> 1,592). The fence: a receiver's own
-    // ring (the seed its centre), or, on an earlier region, a rectangle around that region (the
-    // seed its centre, not on the region's boundary); no seed where it lies on a shadow's boundary.
-    std::optional<WindingSeed> seed;
-    if (r.filters) {
-      std::array<double, 4> b;  // a box that holds the fence
-      QP2 centre;
-      std::vector<IV2> fence_iv;  // the fence's corners as intervals (counter-clockwise)
-      bool ok = true;
-      if (within) {
-        b = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
-        for (const auto& e : within->edges)
-          for (const EP2* p : {&e.first, &e.second}) {
-            const auto& a = CGAL::approx(*p);
-            b[0] = std::min(b[0], a.x().inf()), b[1] = std::max(b[1], a.x().sup());
-            b[2] = std::min(b[2], a.y().inf()), b[3] = std::max(b[3], a.y().sup());
-          }
-        ok = b[0] < b[1] && b[2] < b[3];
-        if (ok) {
-          // Widened by a power of two near 1/256 of its extent, clear of the region's edges.
-          const double m = std::ldexp(1.0, std::ilogb(std::max(b[1] - b[0], b[3] - b[2])) - 8);
-          b = {b[0] - m, b[1] + m, b[2] - m, b[3] + m};  // x - m <= x, x + m >= x
-          centre = {(Q(b[0]) + b[1]) / 2, (Q(b[2]) + b[3]) / 2};
-          fence_iv = {{IVU(b[0]), IVU(b[2])}, {IVU(b[1]), IVU(b[2])}, {IVU(b[1]), IVU(b[3])}, {IVU(b[0]), IVU(b[3])}};
-          // The centre on no edge of the region (on none of their lines, to be simple).
-          const EP2 c = ep2(centre);
-          const auto& ci = CGAL::approx(c);
-          for (std::size_t i = 0; i < receiver_curves && ok; ++i) {
-            const auto &p = CGAL::approx(curves[i].a), &q = CGAL::approx(curves[i].b);
-            bool decided;
-            {
-              CGAL::Protect_FPU_rounding<true> upward;
-              const IVU o = (q.x() - p.x()) * (ci.y() - p.y()) - (q.y() - p.y()) * (ci.x() - p.x());
-              decided = o.inf() > 0 || o.sup() < 0;
-            }
-            ok = decided || CGAL::orientation(curves[i].a, curves[i].b, c) != CGAL::COLLINEAR;
-          }
-        }
-      } else {
-        b = r.cover_box;
-        centre = r.centre;
-        for (const auto& p : r.ring) fence_iv.push_back({ivu(p[0]), ivu(p[1])});
-      }
-      const EP2 c = ep2(centre);
-      int w = 0;
-      for (const ShadowSet* s : sets) {
-        const std::optional<int> ws = ok ? s->winding_at(c) : std::nullopt;
-        if (!ws) {
-          ok = false;
-          break;
-        }
-        w += *ws;
-      }
-      if (ok) {
-        seed = WindingSeed{c, w};
-        if (within) {  // the rectangle's sides as fence curves (exact doubles)
-          const std::array<EP2, 4> corner{EP2(EFT(b[0]), EFT(b[2])), EP2(EFT(b[1]), EFT(b[2])), EP2(EFT(b[1]), EFT(b[3])),
-                                          EP2(EFT(b[0]), EFT(b[3]))};
-          for (std::size_t k = 0; k < 4; ++k) curves.push_back({corner[k], corner[(k + 1) % 4], Winding{0, 0, 1}, std::nullopt});
-        }
-        // The shadow curves trimmed to the box widened by a power of two near 1/256 of its extent
-        // (their ends then stay clear of the fence's edges): nothing inside the fence changes.
-        const double m = std::ldexp(1.0, std::ilogb(std::max(b[1] - b[0], b[3] - b[2])) - 8);
-        const std::array<double, 4> trim{b[0] - m, b[1] + m, b[2] - m, b[3] + m};  // x - m <= x, x + m >= x
-        std::size_t k = 0;
-        CGAL::Protect_FPU_rounding<true> upward;
-        for (std::size_t i = 0; i < curves.size(); ++i) {
-          const WCurve& cv = curves[i];
-          const bool shadow_only = cv.w.receiver == 0 && cv.w.fence == 0;
-          const auto &p = CGAL::approx(cv.a), &q = CGAL::approx(cv.b);
-          bool misses = shadow_only &&
-                        ((p.x().sup() < b[0] && q.x().sup() < b[0]) || (p.x().inf() > b[1] && q.x().inf() > b[1]) ||
-                         (p.y().sup() < b[2] && q.y().sup() < b[2]) || (p.y().inf() > b[3] && q.y().inf() > b[3]));
-          // Or both ends certainly on the outer side of one edge line of the (convex) fence.
-          for (std::size_t e = 0; e < fence_iv.size() && shadow_only && !misses; ++e) {
-            const IV2 &u = fence_iv[e], &v = fence_iv[(e + 1) % fence_iv.size()];
-            const IVU op = (v[0] - u[0]) * (p.y() - u[1]) - (v[1] - u[1]) * (p.x() - u[0]);
-            const IVU oq = (v[0] - u[0]) * (q.y() - u[1]) - (v[1] - u[1]) * (q.x() - u[0]);
-            misses = op.sup() < 0 && oq.sup() < 0;
-          }
-          if (misses) continue;
-          if (k != i) curves[k] = std::move(curves[i]);
-          if (shadow_only) trim_to_rectangle(curves[k], trim);
-          ++k;
-        }
-        curves.resize(k);
-      }
-    }
+    const std::optional<WindingSeed> seed = fence(r, sets, within, receiver_curves, curves);
     WindingFaces arr;
     winding_faces(curves, arr, seed);
     if (r.work) {

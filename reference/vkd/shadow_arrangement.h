@@ -58,9 +58,8 @@ struct ShadowSet {
       else --net[{b, a}];
     }
   }
-  // The number of the shadows added that hold the point c (exact; ci: its intervals) strictly
-  // inside, or nullopt when c lies on the boundary of one: each side decided on intervals, and
-  // exactly where they do not decide.
+  // The number of the shadows added that hold the point c strictly inside, or nullopt when c
+  // lies on the boundary of one: each side decided on intervals, and exactly where they do not.
   std::optional<int> winding_at(const EP2& c) const {
     const auto& ci = CGAL::approx(c);
     int count = 0;

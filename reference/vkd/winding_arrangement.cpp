@@ -91,7 +91,7 @@ void trim_to_rectangle(WCurve& c, const std::array<double, 4>& r) {
     else c.b = q, ib = p;
     moved = true;
   }
-  if (moved) c.line.emplace(A, B);
+  if (moved && !c.line) c.line.emplace(A, B);  // (a line given already stays: it holds A and B)
 }
 
 int WindingContext::id_of(const EP2& p) {
