@@ -116,8 +116,6 @@ struct Receiver {
   std::vector<IVU3> cover3_iv;  // cover3 and its centroid as intervals (the pyramid's planes)
   IVU3 cover_centroid_iv;
   std::vector<std::array<IVU, 2>> cover_iv;  // the cover as intervals (the passes' filters)
-  std::array<double, 4> cover_box;           // x lo, x hi, y lo, y hi: bounds of the cover (doubles)
-  QP2 centre;                                // the ring's centroid of vertices: strictly inside it
   GuideReceiver guide;  // the receiver rounded to double, for the guide of each pass (cover_guess.h)
   Domain whole;         // the ring integrated once: the full domain's part, and any view's when it sees all or none of it
 };
@@ -747,9 +745,13 @@ struct ExactReference::Impl {
         }
         if (!decided && CGAL::orientation(curves[i].a, curves[i].b, c) == CGAL::COLLINEAR) return std::nullopt;
       }
-    } else {
-      b = r.cover_box;
-      centre = r.centre;
+    } else {  // the cover's bounds; the centroid of the ring's vertices (convex: strictly inside)
+      b = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+      for (const auto& p : r.cover_iv)
+        for (int m = 0; m < 2; ++m) b[2 * m] = std::min(b[2 * m], p[m].inf()), b[2 * m + 1] = std::max(b[2 * m + 1], p[m].sup());
+      centre = {0, 0};
+      for (const auto& p : r.ring) centre[0] += p[0], centre[1] += p[1];
+      centre[0] /= Q(long(r.ring.size())), centre[1] /= Q(long(r.ring.size()));
       for (const auto& p : r.ring) fence_iv.push_back({ivu(p[0]), ivu(p[1])});
     }
     const EP2 c = ep2(centre);
@@ -941,13 +943,6 @@ struct ExactReference::Impl {
       else
         for (const auto& p : ring) r.ring3.push_back(r.frame.lift(p));
       for (const auto& p : r.cover) r.cover_iv.push_back({ivu(p[0]), ivu(p[1])});
-      r.cover_box = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
-      for (const auto& p : r.cover_iv)
-        for (int m = 0; m < 2; ++m)
-          r.cover_box[2 * m] = std::min(r.cover_box[2 * m], p[m].inf()), r.cover_box[2 * m + 1] = std::max(r.cover_box[2 * m + 1], p[m].sup());
-      r.centre = {0, 0};
-      for (const auto& p : ring) r.centre[0] += p[0], r.centre[1] += p[1];
-      r.centre[0] /= Q(long(ring.size())), r.centre[1] /= Q(long(ring.size()));
       for (const Q3& P : r.cover3) r.cover3_iv.push_back({ivu(P[0]), ivu(P[1]), ivu(P[2])});
       for (int m = 0; m < 3; ++m) r.cover_centroid_iv[m] = ivu(r.cover_centroid[m]);
       r.base.emplace_back(r.frame.N, r.frame.A);
