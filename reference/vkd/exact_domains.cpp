@@ -87,8 +87,13 @@ struct ExactBox {
   }
 };
 
-// Receivers per block of the query's passes (ExactReference::query): the carried cover's reach.
-constexpr std::size_t kCarryBlock = 16;
+// Receivers per block of the query's passes (ExactReference::query): the carried cover's reach
+// and the receivers that share one candidate traversal (32 against 16: the pixel and centroid
+// sets 4-7% faster, fewer traversals of the scene's tree).
+constexpr std::size_t kCarryBlock = 32;
+// The most occluders a block carries: the covers that the guide finds join what is carried
+// (fewer passes of a block's hidden receivers reach the guide) until they would exceed this.
+constexpr std::size_t kCarryMax = 12;
 
 // Counts of one query's work (ExactStats), shared by its receivers across threads.
 struct WorkCounters {
@@ -213,8 +218,8 @@ struct ExactReference::Impl {
   // arithmetic on lazy numbers built from the double inputs, no epsilon). Each scene vertex is
   // projected once per (receiver, viewpoint); a cut of an occluder edge by the receiver plane is
   // built once for both triangles sharing that edge, so that their common shadow edge cancels.
-  // `carry`: occluders that hid a neighbouring receiver from v (the previous one of a block), tried
-  // first; replaced by the few that hide this one when the guide finds them.
+  // `carry`: occluders that hid earlier receivers of the block from v, tried first (sorted); the
+  // few that hide this one join them when the guide finds them (replace them past kCarryMax).
   // The candidates of every pass from vd over the receivers rs[b, e) (a block): the triangles
   // whose boxes may meet conv(vd, B) for a box B that holds the receivers' covers. Each pass's
   // pyramid conv(vd, cover) lies inside it, so a triangle whose box certainly misses it (some
@@ -364,7 +369,7 @@ struct ExactReference::Impl {
         out.hides_all = true;
         return out;
       }
-      carry->clear();  // not this one: the next receiver waits for a new cover
+      // Not this one: the carry stays for the next receiver, joined by the cover the guide may find.
     }
     // Pyramid conv(v, cover): the receiver plane (v's side) and one plane through v per edge,
     // oriented to hold the cover's centroid (decided in intervals, else exactly).
@@ -527,7 +532,11 @@ struct ExactReference::Impl {
         // First without constructing a point (cover_check.h): decided unless the pieces multiply.
         const std::optional<bool> hidden = hidden_by(r, vd, *few);
         if (hidden == std::optional<bool>(true)) {
-          if (carry) *carry = *few;
+          if (carry) {
+            std::vector<std::size_t> u;
+            std::set_union(carry->begin(), carry->end(), few->begin(), few->end(), std::back_inserter(u));
+            *carry = u.size() <= kCarryMax ? std::move(u) : *few;
+          }
           out.any = true;
           out.hides_all = true;
           return out;
