@@ -105,10 +105,9 @@ struct Receiver {
   WorkCounters* work = nullptr;  // the query's counters
   std::size_t t = 0;
   bool filters = true;  // ExactOptions::filters: false decides everything exactly (the tests' plain path)
-  PlaneFrame<Q> frame;
-  std::shared_ptr<const PieceFrame> plane;  // the frame with what its pieces' integrals share
+  std::shared_ptr<const PieceFrame> plane;  // its frame, with what its pieces' integrals share
+  const PlaneFrame<Q>& frame() const { return plane->frame; }
   QRing ring;             // ccw, in projection coordinates
-  std::vector<Q3> ring3;  // the same, lifted to 3-D
   // A convex cover of the ring with small rationals (the triangle itself when the box did not
   // cut it, else the box's rectangle in this frame clipped to the triangle's bounding box): the
   // shadow pyramid is built on it, which keeps the exact numbers short. Shadows are later cut
@@ -208,7 +207,7 @@ struct ExactReference::Impl {
       ++r.work->passes;
       r.work->candidates += few.size();
     }
-    CoverCheck check(r.frame, r.ring, r.ring_points, v);
+    CoverCheck check(r.frame(), r.ring, r.ring_points, v);
     for (std::size_t o : few)
       if (o != r.t && !check.subtract(scene.triangles[o])) return std::nullopt;
     return check.empty();
@@ -321,7 +320,7 @@ struct ExactReference::Impl {
     std::vector<IVU3> w3i;
     Q3 c{0, 0, 0};
     for (const IV2& p : within) {
-      const Q3 P = r.frame.lift(QP2{Q(p[0].inf()), Q(p[1].inf())});
+      const Q3 P = r.frame().lift(QP2{Q(p[0].inf()), Q(p[1].inf())});
       for (int m = 0; m < 3; ++m) c[m] += P[m];
       w3.push_back(P);
       w3i.push_back({ivu(P[0]), ivu(P[1]), ivu(P[2])});
@@ -355,7 +354,7 @@ struct ExactReference::Impl {
     const IK::Point_3 vk(vd[0], vd[1], vd[2]);
     const IK::Triangle_3& RT = tris[r.t];
     const CGAL::Orientation vside = CGAL::orientation(RT[0], RT[1], RT[2], vk);
-    const Q sv = r.frame.side(v);
+    const Q sv = r.frame().side(v);
     if (sv == 0) {  // the viewpoint is in the receiver's plane: seen edge-on, nothing visible
       out.hides_all = true;
       return out;
@@ -399,7 +398,49 @@ struct ExactReference::Impl {
       r.work->candidates += cands.size();
     }
     if (cands.empty()) return out;
-    const int fi = r.frame.i, fj = r.frame.j;
+    // A guide in double precision (decides nothing), on the candidates (cover_guess clips each to
+    // the pyramid itself): when their shadows seem to cover the receiver, the few that seem to do
+    // it are tried first, by the exact cover check (no point constructed) or, if that gives up, by
+    // their exact shadows' arrangement. If they leave no part of the receiver visible, no part is
+    // visible from v at all (the visible part only shrinks as shadows are added), and no candidate
+    // goes through the filters below or is projected. Before the filters: a receiver that the
+    // guide hides costs their work on every candidate otherwise (the pixel and centroid sets: 45 us
+    // a pass, a third of a hidden receiver's).
+    // (Unless a segment from v plainly reaches a point of the receiver past every candidate: the
+    // guide could only fail then.)
+    if (!only && r.filters && cands.size() >= kGuideMinCandidates) {
+      const bool plainly_seen = sees_some_point(r.guide, vd, scene.triangles, cands);
+      if (const std::optional<std::vector<std::size_t>> few =
+              plainly_seen ? std::nullopt : cover_guess(r.guide, vd, scene.triangles, cands)) {
+        // First without constructing a point (cover_check.h): decided unless the pieces multiply.
+        const std::optional<bool> hidden = hidden_by(r, vd, *few);
+        if (hidden == std::optional<bool>(true)) {
+          if (carry) {
+            std::vector<std::size_t> u;
+            std::set_union(carry->begin(), carry->end(), few->begin(), few->end(), std::back_inserter(u));
+            *carry = u.size() <= kCarryMax ? std::move(u) : *few;
+          }
+          out.any = true;
+          out.hides_all = true;
+          return out;
+        }
+        if (!hidden) {  // the pieces multiplied: the few's exact shadows, arranged
+          ShadowSet s = shadows(r, vd, &*few);
+          if (!s.hides_all && !split_receiver(r, {&s}, nullptr, false, nullptr, nullptr)) {
+            s.hides_all = true;
+            s.net.clear();
+          }
+          if (s.hides_all) {
+            if (carry) *carry = *few;
+            return s;
+          }
+        }
+        // Decided and something is left: the few do not hide the receiver; every candidate is
+        // projected below.
+      }
+    }
+
+    const int fi = r.frame().i, fj = r.frame().j;
     // The candidates' interval filters run unprotected (IVU) under upward-rounding scopes that
     // hold no CGAL predicate and no plain double arithmetic (exact_rational.h).
     const std::vector<std::array<IVU, 2>>& cover_iv = r.cover_iv;
@@ -410,8 +451,7 @@ struct ExactReference::Impl {
       svi = side_of_plane.eval_up(vd);
     }
     // Every candidate through the certified filters and the exact orientations first; the
-    // survivors (their shadows may meet the cover with area) go to the guide and to the exact
-    // projection below.
+    // survivors (their shadows may meet the cover with area) go to the exact projection below.
     struct Live {
       std::size_t o;
       CGAL::Orientation os[3];
@@ -514,49 +554,6 @@ struct ExactReference::Impl {
       }
       live.push_back({o, {os[0], os[1], os[2]}, certain_below, misses_within});
     }
-    // A guide in double precision (decides nothing), on the survivors (a candidate the filters
-    // dropped casts no shadow with area on the cover; one survivor alone is settled by the exact
-    // loop's single-shadow test): when their shadows seem to cover the receiver, the few that seem
-    // to do it are tried first, by the exact cover check (no point constructed) or, if that gives
-    // up, by their exact shadows' arrangement. If they leave no part of the receiver visible, no
-    // part is visible from v at all (the visible part only shrinks as shadows are added), and the
-    // other candidates are never projected.
-    // (Unless a segment from v plainly reaches a point of the receiver past every survivor: the
-    // guide could only fail then.)
-    if (!only && r.filters && cands.size() >= kGuideMinCandidates && live.size() >= 2) {
-      std::vector<std::size_t> live_ids;
-      for (const Live& c : live) live_ids.push_back(c.o);
-      const bool plainly_seen = sees_some_point(r.guide, vd, scene.triangles, live_ids);
-      if (const std::optional<std::vector<std::size_t>> few =
-              plainly_seen ? std::nullopt : cover_guess(r.guide, vd, scene.triangles, live_ids)) {
-        // First without constructing a point (cover_check.h): decided unless the pieces multiply.
-        const std::optional<bool> hidden = hidden_by(r, vd, *few);
-        if (hidden == std::optional<bool>(true)) {
-          if (carry) {
-            std::vector<std::size_t> u;
-            std::set_union(carry->begin(), carry->end(), few->begin(), few->end(), std::back_inserter(u));
-            *carry = u.size() <= kCarryMax ? std::move(u) : *few;
-          }
-          out.any = true;
-          out.hides_all = true;
-          return out;
-        }
-        if (!hidden) {  // the pieces multiplied: the few's exact shadows, arranged
-          ShadowSet s = shadows(r, vd, &*few);
-          if (!s.hides_all && !split_receiver(r, {&s}, nullptr, false, nullptr, nullptr)) {
-            s.hides_all = true;
-            s.net.clear();
-          }
-          if (s.hides_all) {
-            if (carry) *carry = *few;
-            return s;
-          }
-        }
-        // Decided and something is left: the few do not hide the receiver; every candidate is
-        // projected below.
-      }
-    }
-
     if (live.empty()) return out;
     // Projected vertices are lazy exact numbers (CGAL Epeck): an interval now, the exact rational
     // only if a predicate's filter fails or the point ends on a piece that is integrated.
@@ -567,8 +564,8 @@ struct ExactReference::Impl {
 
     std::map<Vec3, int> vertex_id;                   // scene vertex -> its projection
     std::map<std::pair<Vec3, Vec3>, int> cut_id;     // scene edge (its ends, sorted) -> its cut by the plane
-    const std::array<EFT, 3> Ne{EFT(r.frame.N[0]), EFT(r.frame.N[1]), EFT(r.frame.N[2])};
-    const std::array<EFT, 3> Ae{EFT(r.frame.A[0]), EFT(r.frame.A[1]), EFT(r.frame.A[2])};
+    const std::array<EFT, 3> Ne{EFT(r.frame().N[0]), EFT(r.frame().N[1]), EFT(r.frame().N[2])};
+    const std::array<EFT, 3> Ae{EFT(r.frame().A[0]), EFT(r.frame().A[1]), EFT(r.frame().A[2])};
     std::map<Vec3, EFT> side_of;  // s(q) = N . (q - A), lazily exact
     auto side_cached = [&](const Vec3& q) -> const EFT& {
       auto it = side_of.find(q);
@@ -582,7 +579,7 @@ struct ExactReference::Impl {
     // (s(a) - s(b)) (m = fi, fj, invariant to the scale of s). A lazy point: intervals now (s by
     // the plane's interval evaluation), its rational computed in one go (LinePlane::meet, integer
     // arithmetic on the doubles) when some predicate or the integration asks for it.
-    const auto plane_q = std::make_shared<const LinePlane>(r.frame.N, r.frame.A, fi, fj);
+    const auto plane_q = std::make_shared<const LinePlane>(r.frame().N, r.frame().A, fi, fj);
     auto on_plane = [&](const Vec3& a, const Vec3& b) {
       {
         CGAL::Protect_FPU_rounding<true> upward;
@@ -655,7 +652,7 @@ struct ExactReference::Impl {
         // Inside the pyramid s(q) lies between 0 and s(v) and equals s(v) only at v, which is
         // not on the occluder (its plane does not contain v): the division is safe.
         for (const auto& q : p3) {
-          const Q ratio = sv / (sv - r.frame.side(q));
+          const Q ratio = sv / (sv - r.frame().side(q));
           poly.push_back(out.exact_point({v[fi] + (q[fi] - v[fi]) * ratio, v[fj] + (q[fj] - v[fj]) * ratio}));
         }
       }
@@ -906,8 +903,9 @@ struct ExactReference::Impl {
       Receiver& r = rs.emplace_back();
       r.t = t;
       QTri tr = qtri(t);
-      if (!r.frame.init(tr)) continue;  // degenerate triangle: zero area
-      const QRing tri_ring = r.frame.ccw_ring(tr);
+      PlaneFrame<Q> f;
+      if (!f.init(tr)) continue;  // degenerate triangle: zero area
+      const QRing tri_ring = f.ccw_ring(tr);
       const Triangle& td = scene.triangles[t];
       // A triangle inside the closed box is its own clipped ring: the six half-planes keep every
       // vertex and cut nothing, and a non-degenerate triangle has no repeated or collinear vertex
@@ -921,47 +919,49 @@ struct ExactReference::Impl {
         keeps[m][1] = below_hi(td[0], m) && below_hi(td[1], m) && below_hi(td[2], m);
         whole = whole && keeps[m][0] && keeps[m][1];
       }
-      QRing ring = whole ? tri_ring : simplify_ring(r.frame.clip_to_box(tri_ring, lo, hi, keeps));
+      QRing ring = whole ? tri_ring : simplify_ring(f.clip_to_box(tri_ring, lo, hi, keeps));
       if (ring.empty() || (!whole && ring_area2(ring) == 0)) continue;
       // (!whole: some vertex lies outside the box, so the clipped ring is not the triangle's.)
-      QRing cover;
-      if (whole) {
-        cover = tri_ring;
-      } else {
-        Q a0 = std::max(lo[r.frame.i], std::min({tri_ring[0][0], tri_ring[1][0], tri_ring[2][0]}));
-        Q a1 = std::min(hi[r.frame.i], std::max({tri_ring[0][0], tri_ring[1][0], tri_ring[2][0]}));
-        Q b0 = std::max(lo[r.frame.j], std::min({tri_ring[0][1], tri_ring[1][1], tri_ring[2][1]}));
-        Q b1 = std::min(hi[r.frame.j], std::max({tri_ring[0][1], tri_ring[1][1], tri_ring[2][1]}));
-        cover = {{a0, b0}, {a1, b0}, {a1, b1}, {a0, b1}};
-      }
-      r.cover = cover;
-      const bool swapped = r.frame.N[r.frame.k] < 0;  // ccw_ring's order: 0, 2, 1
+      GuideReceiver& g = r.guide;
+      const bool swapped = f.N[f.k] < 0;  // ccw_ring's order: 0, 2, 1
       if (whole) {  // the lifts of the triangle's own ring are its vertices, in ring order
+        r.cover = tri_ring;
         r.cover3 = {tr[0], swapped ? tr[2] : tr[1], swapped ? tr[1] : tr[2]};
         r.ring_points = {td[0], swapped ? td[2] : td[1], swapped ? td[1] : td[2]};
+        r.cover_centroid = {0, 0, 0};
+        for (const Q3& P : r.cover3)
+          for (int m = 0; m < 3; ++m) r.cover_centroid[m] += P[m];
+        for (int m = 0; m < 3; ++m) r.cover_centroid[m] /= 3;
+        g.ring3 = r.ring_points;
       } else {
-        for (const auto& p : cover) r.cover3.push_back(r.frame.lift(p));
+        Q a0 = std::max(lo[f.i], std::min({tri_ring[0][0], tri_ring[1][0], tri_ring[2][0]}));
+        Q a1 = std::min(hi[f.i], std::max({tri_ring[0][0], tri_ring[1][0], tri_ring[2][0]}));
+        Q b0 = std::max(lo[f.j], std::min({tri_ring[0][1], tri_ring[1][1], tri_ring[2][1]}));
+        Q b1 = std::min(hi[f.j], std::max({tri_ring[0][1], tri_ring[1][1], tri_ring[2][1]}));
+        // The lift is affine: the centroid of the lifted corners is the lift of the rectangle's centre.
+        r.cover_centroid = f.lift({(a0 + a1) / 2, (b0 + b1) / 2});
+        r.cover = {{a0, b0}, {a1, b0}, {a1, b1}, {a0, b1}};
+        for (const auto& p : r.cover) r.cover3.push_back(f.lift(p));
+        // The guide's ring in 3-D: lifted in double (a hint, cover_guess.h).
+        const double al = f.alpha.get_d(), be = f.beta.get_d(), ga = f.gamma.get_d();
+        for (const auto& p : ring) {
+          Vec3 q;
+          q[f.i] = p[0].get_d(), q[f.j] = p[1].get_d();
+          q[f.k] = al * q[f.i] + be * q[f.j] + ga;
+          g.ring3.push_back(q);
+        }
       }
-      r.cover_centroid = {0, 0, 0};
-      for (const Q3& P : r.cover3)
-        for (int m = 0; m < 3; ++m) r.cover_centroid[m] += P[m];
-      for (int m = 0; m < 3; ++m) r.cover_centroid[m] /= Q(long(cover.size()));
-      r.ring = ring;
-      r.plane = std::make_shared<const PieceFrame>(r.frame);
-      if (whole) r.ring3 = r.cover3;
-      else
-        for (const auto& p : ring) r.ring3.push_back(r.frame.lift(p));
+      r.ring = std::move(ring);
       for (const auto& p : r.cover) r.cover_iv.push_back({ivu(p[0]), ivu(p[1])});
       for (const Q3& P : r.cover3) r.cover3_iv.push_back({ivu(P[0]), ivu(P[1]), ivu(P[2])});
       for (int m = 0; m < 3; ++m) r.cover_centroid_iv[m] = ivu(r.cover_centroid[m]);
-      r.base.emplace_back(r.frame.N, r.frame.A);
-      r.base.emplace_back(Q3{-r.frame.N[0], -r.frame.N[1], -r.frame.N[2]}, r.frame.A);
-      GuideReceiver& g = r.guide;
+      r.base.emplace_back(f.N, f.A);
+      r.base.emplace_back(Q3{-f.N[0], -f.N[1], -f.N[2]}, f.A);
       g.triangle = t;
-      g.i = r.frame.i, g.j = r.frame.j;
-      for (int m = 0; m < 3; ++m) g.N[m] = r.frame.N[m].get_d(), g.A[m] = r.frame.A[m].get_d();
-      for (const auto& q : r.ring3) g.ring3.push_back({q[0].get_d(), q[1].get_d(), q[2].get_d()});
+      g.i = f.i, g.j = f.j;
+      for (int m = 0; m < 3; ++m) g.N[m] = f.N[m].get_d(), g.A[m] = f.A[m].get_d();
       for (const auto& p : r.ring) g.ring.push_back({p[0].get_d(), p[1].get_d()});
+      r.plane = std::make_shared<const PieceFrame>(std::move(f));  // last: marks r as kept
     }
     if (!rs.empty() && !rs.back().plane) rs.pop_back();
     return rs;

@@ -40,10 +40,10 @@ struct PieceFrame {
   mpq_class inv_nk;          // 1 / |N_k|
   mpq_class kernel_coef;     // (27/64) / |N_k|: F = kernel_coef x (the ring kernel integral) x |N|
   ReducedNorm norm;          // |N|
-  explicit PieceFrame(const PlaneFrame<mpq_class>& f)
-      : frame(f), alpha_dd(dd_interval(f.alpha)),
-        beta_dd(dd_interval(f.beta)), gamma_dd(dd_interval(f.gamma)), norm(reduced_norm(f.N.data())) {
-    const ScaledNorm<mpq_class> e = exact_area_element(f);
+  explicit PieceFrame(PlaneFrame<mpq_class> f)
+      : frame(std::move(f)), alpha_dd(dd_interval(frame.alpha)), beta_dd(dd_interval(frame.beta)),
+        gamma_dd(dd_interval(frame.gamma)), norm(reduced_norm(frame.N.data())) {
+    const ScaledNorm<mpq_class> e = exact_area_element(frame);
     inv_nk = e.coef;
     kernel_coef = finish_piece(RingIntegral<mpq_class>{mpq_class(1), mpq_class(0)}, e).factor.coef;
   }
