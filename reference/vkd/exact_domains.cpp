@@ -526,9 +526,6 @@ struct ExactReference::Impl {
             if ((os[k] == vside && os[l] == -vside) || (os[k] == -vside && os[l] == vside))
               P.push_back(proj(od[k], si[k], od[l], si[l]));
           }
-          auto orient_iv = [](const std::array<IVU, 2>& a, const std::array<IVU, 2>& b, const std::array<IVU, 2>& c) {
-            return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-          };
           IVU a2(0);
           for (std::size_t k = 0; k < P.size(); ++k) {
             const auto &a = P[k], &b = P[(k + 1) % P.size()];
@@ -746,7 +743,7 @@ struct ExactReference::Impl {
         bool decided;
         {
           CGAL::Protect_FPU_rounding<true> upward;
-          const IVU o = (q.x() - p.x()) * (ci.y() - p.y()) - (q.y() - p.y()) * (ci.x() - p.x());
+          const IVU o = orient_iv(p, q, ci);
           decided = o.inf() > 0 || o.sup() < 0;
         }
         if (!decided && CGAL::orientation(curves[i].a, curves[i].b, c) == CGAL::COLLINEAR) return std::nullopt;
@@ -787,9 +784,7 @@ struct ExactReference::Impl {
       // Or both ends certainly on the outer side of one edge line of the (convex) fence.
       for (std::size_t e = 0; e < fence_iv.size() && shadow_only && !misses; ++e) {
         const IV2 &u = fence_iv[e], &v = fence_iv[(e + 1) % fence_iv.size()];
-        const IVU op = (v[0] - u[0]) * (p.y() - u[1]) - (v[1] - u[1]) * (p.x() - u[0]);
-        const IVU oq = (v[0] - u[0]) * (q.y() - u[1]) - (v[1] - u[1]) * (q.x() - u[0]);
-        misses = op.sup() < 0 && oq.sup() < 0;
+        misses = orient_iv(u, v, p).sup() < 0 && orient_iv(u, v, q).sup() < 0;
       }
       if (misses) continue;
       if (k != i) curves[k] = std::move(curves[i]);

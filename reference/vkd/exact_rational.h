@@ -46,6 +46,23 @@ using IVU = CGAL::Interval_nt<false>;
 using IVU3 = std::array<IVU, 3>;
 IVU ivu(const Q& q) { return rational_interval(q); }
 
+// The coordinates of a point of intervals: a pair (IVU, IVU), or CGAL's interval approximation
+// of an exact point (CGAL::approx).
+inline const IVU& iv_x(const std::array<IVU, 2>& p) { return p[0]; }
+inline const IVU& iv_y(const std::array<IVU, 2>& p) { return p[1]; }
+template <class P>
+auto iv_x(const P& p) -> decltype(p.x()) { return p.x(); }
+template <class P>
+auto iv_y(const P& p) -> decltype(p.y()) { return p.y(); }
+
+// Twice the signed area of the triangle (a, b, c) of interval points, certified (positive: c lies
+// on the left of a -> b); only inside a CGAL::Protect_FPU_rounding<true> scope. A filter: where
+// its sign is not certain, the caller decides on the exact points.
+template <class A, class B, class C>
+IVU orient_iv(const A& a, const B& b, const C& c) {
+  return (iv_x(b) - iv_x(a)) * (iv_y(c) - iv_y(a)) - (iv_y(b) - iv_y(a)) * (iv_x(c) - iv_x(a));
+}
+
 // A linear functional f(q) = n . (q - o) on 3-D points, with an interval copy to filter signs.
 // Either given by its exact n and o, or a side plane of a pyramid, n = (a - v) x (b - v) (or its
 // negation) and o = v for a double v, whose intervals are computed in interval arithmetic at once

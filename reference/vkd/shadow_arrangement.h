@@ -71,7 +71,7 @@ struct ShadowSet {
         for (std::size_t k = 0; k < ring.size() && !out; ++k) {
           const auto& a = CGAL::approx(points[std::size_t(ring[k])]);
           const auto& b = CGAL::approx(points[std::size_t(ring[(k + 1) % ring.size()])]);
-          const IVU o = (b.x() - a.x()) * (ci.y() - a.y()) - (b.y() - a.y()) * (ci.x() - a.x());
+          const IVU o = orient_iv(a, b, ci);
           if (o.sup() < 0) out = true;
           else if (!(o.inf() > 0)) undecided.push_back(k);
         }
