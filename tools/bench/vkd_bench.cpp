@@ -1,9 +1,10 @@
 // vkd_bench: benchmarks of the fast estimators, printed, never asserted.
-//   vkd_bench [SOURCE_DIR] [SHARED_DIR] [sponza-sets | sponza-image | closed-form | rays]
+//   vkd_bench [SOURCE_DIR] [SHARED_DIR] [sponza-sets | sponza-hidden | sponza-image | closed-form | rays]
 // 1. mc at 512 samples against raw rtcOccluded1 throughput on the same rays (one thread).
 // 2. mc-cv against mc: relative RMSE at equal run time on occluded cases (64 seeds).
 // 3. closed-form triangle integrals per second on one core (alone: vkd_bench SRC SHARED closed-form).
 // 4. exact against mc (512 samples): time per query on cases/default and on Sponza.
+// 7. (sponza-hidden alone) what hides the receivers of the three Sponza sets, sampled with rays.
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -410,6 +411,61 @@ void bench_sponza_sets(const Case& floor, const std::string& shared) {
   bench_query_set(cen, "sponza centroids", rays, bvh, ref);
 }
 
+// [7] What hides the hidden receivers of the three Sponza sets from each viewpoint, estimated by
+// rays (Embree, double: a measurement for the exact engine's design, no result of vkd's): a
+// receiver (a triangle meeting the box) counts as hidden when all of its 48 sampled points in the
+// box are; as hidden in front of the box when the segment from the viewpoint to the point where
+// its ray enters the box is blocked for all of them too (occluders outside the box: a view of the
+// box's front faces, shared by all receivers, would decide it); as back-facing when the viewpoint
+// lies behind its plane (its vertex order's normal: mostly hidden by its own object's front).
+void bench_hidden(const Case& c, const std::string& label, const fast::EmbreeScene& rays) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> U(0, 1);
+  std::size_t all = 0, hidden = 0, before = 0, back = 0;
+  for (std::size_t qi = 0; qi < c.queries.size(); ++qi) {
+    const Query& q = c.queries[qi];
+    Vec3 lo, hi;
+    for (int m = 0; m < 3; ++m) lo[m] = q.x[m] - c.kernel.h[m], hi[m] = q.x[m] + c.kernel.h[m];
+    std::vector<Vec3> views{*c.observer};
+    views.insert(views.end(), q.ancestors.begin(), q.ancestors.end());
+    for (std::size_t vi = 0; vi < views.size(); ++vi) {
+      const Vec3& v = views[vi];
+      std::size_t n = 0, nh = 0, nb = 0, nback = 0;
+      for (std::size_t t : rays.box_candidates(lo, hi)) {
+        const Triangle& T = c.scene.triangles[t];
+        int inside = 0, hid = 0, hid_before = 0;
+        for (int s = 0; s < 400 && inside < 48; ++s) {
+          double a = U(rng), b = U(rng);
+          if (a + b > 1) a = 1 - a, b = 1 - b;
+          const Vec3 p = T[0] + a * (T[1] - T[0]) + b * (T[2] - T[0]);
+          bool in = true;
+          for (int m = 0; m < 3; ++m) in = in && p[m] > lo[m] && p[m] < hi[m];
+          if (!in) continue;
+          ++inside;
+          if (rays.visible(v, p, t)) continue;
+          ++hid;
+          double enter = 0;  // the ray's parameter where it enters the box (v outside it)
+          for (int m = 0; m < 3; ++m)
+            if (p[m] != v[m]) enter = std::max(enter, std::min((lo[m] - v[m]) / (p[m] - v[m]), (hi[m] - v[m]) / (p[m] - v[m])));
+          if (!rays.visible(v, v + enter * (p - v), t)) ++hid_before;
+        }
+        if (inside == 0) continue;
+        ++n;
+        if (hid < inside) continue;
+        ++nh;
+        nb += hid_before == inside;
+        nback += dot(cross(T[1] - T[0], T[2] - T[0]), v - T[0]) < 0;
+      }
+      std::printf("    %s query %zu, %s: %zu receivers, %zu hidden (%zu hidden in front of the box, %zu back-facing)\n",
+                  label.c_str(), qi, vi == 0 ? "observer" : ("ancestor " + std::to_string(vi - 1)).c_str(), n, nh, nb, nback);
+      all += n, hidden += nh, before += nb, back += nback;
+    }
+  }
+  std::printf("[7] %s: %zu (receiver, viewpoint) pairs, %zu hidden: %.0f%% of those in front of the box, %.0f%% back-facing\n",
+              label.c_str(), all, hidden, 100.0 * double(before) / double(std::max<std::size_t>(hidden, 1)),
+              100.0 * double(back) / double(std::max<std::size_t>(hidden, 1)));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -418,6 +474,14 @@ int main(int argc, char** argv) {
   // [6] runs outside the one-thread cap below (it measures one core and two cores itself).
   if (argc > 3 && std::string(argv[3]) == "sponza-sets") {  // tools/bench/run sponza-sets: [6] alone
     bench_sponza_sets(load_case(shared + "/perf/sponza_floor.json"), shared);
+    return 0;
+  }
+  if (argc > 3 && std::string(argv[3]) == "sponza-hidden") {  // tools/bench/run sponza-hidden: [7] alone
+    const Case floor = load_case(shared + "/perf/sponza_floor.json");
+    fast::EmbreeScene rays(floor.scene.triangles);
+    bench_hidden(floor, "sponza floor", rays);
+    bench_hidden(sponza_pixels(floor, rays, 6, 64, 48, 11), "sponza pixels", rays);
+    bench_hidden(sponza_centroids(floor.scene), "sponza centroids", rays);
     return 0;
   }
   if (argc > 3 && std::string(argv[3]) == "sponza-image") {
