@@ -213,12 +213,6 @@ struct ExactReference::Impl {
     return check.empty();
   }
 
-  // What viewpoint v casts on receiver r (exact; every predicate is CGAL's filtered exact
-  // arithmetic on lazy numbers built from the double inputs, no epsilon). Each scene vertex is
-  // projected once per (receiver, viewpoint); a cut of an occluder edge by the receiver plane is
-  // built once for both triangles sharing that edge, so that their common shadow edge cancels.
-  // `carry`: occluders that hid earlier receivers of the block from v, tried first (sorted); the
-  // few that hide this one join them when the guide finds them (replace them past kCarryMax).
   // The candidates of every pass from vd over the receivers rs[b, e) (a block): the triangles
   // whose boxes may meet conv(vd, B) for a box B that holds the receivers' covers. Each pass's
   // pyramid conv(vd, cover) lies inside it, so a triangle whose box certainly misses it (some
@@ -338,6 +332,12 @@ struct ExactReference::Impl {
     cands.resize(k);
   }
 
+  // What viewpoint v casts on receiver r (exact; every predicate is CGAL's filtered exact
+  // arithmetic on lazy numbers built from the double inputs, no epsilon). Each scene vertex is
+  // projected once per (receiver, viewpoint); a cut of an occluder edge by the receiver plane is
+  // built once for both triangles sharing that edge, so that their common shadow edge cancels.
+  // `carry`: occluders that hid earlier receivers of the block from v, tried first (sorted); the
+  // few that hide this one join them when the guide finds them (replace them past kCarryMax).
   // `pool`: the block's candidates (block_candidates) to filter instead of traversing the tree.
   // `within`: a convex counter-clockwise polygon (points as intervals) that holds all of the
   // receiver that matters (an ancestor's pass: a box around what the observer sees of it). A
