@@ -258,6 +258,10 @@ void bench_grazing() {
 // 6. The exact-speed issue's three Sponza query sets: exact (the query and the correct rounding
 // of every factor, as `vkd factor` does) against mc at 512 samples, per query on one core, in the
 // same run; the median and total ratios; then the exact set on 2 cores (queries in parallel).
+// Each time is the best of kSetRounds rounds over the set (exact, float-split: one query each; mc:
+// the mean of 10 estimates), taken alike for all three, so that the VM's bursts of noise (single
+// runs moved a ratio by up to 1.5x) do not land on one side of a ratio.
+constexpr int kSetRounds = 5;
 // The exact factors (full, observer, ancestors) of one query, rounded to double, and its time.
 double exact_time(const ExactReference& ref, const Case& c, const Query& q, std::vector<double>* values = nullptr) {
   auto t0 = Clock::now();
@@ -287,51 +291,61 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
   double fs_err = 0;
   const fast::FastScene fscene{c.scene.triangles, rays, &bvh};
   tbb::task_arena one(1);
-  for (std::size_t qi = 0; qi < c.queries.size(); ++qi) {
-    const Query& q = c.queries[qi];
-    double e = 0;
-    std::vector<double> ev;
-    one.execute([&] { e = exact_time(ref, c, q, &ev); });
-    // float-split on the same query (one core): time, failures, error against exact (relative to
-    // the exact factor; an exact zero against the full factor).
-    fast::FloatSplitEstimate fs;
-    const auto tf0 = Clock::now();
-    one.execute([&] { fs = fast::float_split(fscene, c.kernel, q.x, c.observer, q.ancestors); });
-    const double tf = since(tf0);
-    const std::vector<double> fv = fast::factor_values(fs.estimate);
-    double err = fv.size() == ev.size() ? 0 : HUGE_VAL;
-    for (std::size_t i = 0; i < fv.size() && i < ev.size(); ++i)
-      err = std::max(err, std::fabs(fv[i] - ev[i]) / (ev[i] != 0 ? std::fabs(ev[i]) : ev[0]));
-    tfs.push_back(tf);
-    fs_fail += fs.failures.size();
+  // Rounds outside, queries inside: a burst of noise then hits one round of several queries, not
+  // every round of one.
+  const std::size_t nq = c.queries.size();
+  std::vector<double> e(nq, HUGE_VAL), tf(nq, HUGE_VAL), m(nq, HUGE_VAL);
+  std::vector<std::vector<double>> ev(nq);
+  std::vector<fast::FloatSplitEstimate> fs(nq);
+  const int reps = 10;
+  for (int round = 0; round < kSetRounds; ++round)
+    for (std::size_t qi = 0; qi < nq; ++qi) {
+      const Query& q = c.queries[qi];
+      one.execute([&] { e[qi] = std::min(e[qi], exact_time(ref, c, q, &ev[qi])); });
+      // float-split on the same query (one core)
+      const auto tf0 = Clock::now();
+      one.execute([&] { fs[qi] = fast::float_split(fscene, c.kernel, q.x, c.observer, q.ancestors); });
+      tf[qi] = std::min(tf[qi], since(tf0));
+      auto t0 = Clock::now();
+      for (int s = 0; s < reps; ++s)
+        mc->estimate({c.scene.triangles, rays}, c.kernel, q.x, c.observer, q.ancestors, qi, {512, std::uint64_t(s)});
+      m[qi] = std::min(m[qi], since(t0) / reps);
+    }
+  for (std::size_t qi = 0; qi < nq; ++qi) {
+    // float-split's failures and error against exact (relative to the exact factor; an exact zero
+    // against the full factor).
+    const std::vector<double> fv = fast::factor_values(fs[qi].estimate);
+    double err = fv.size() == ev[qi].size() ? 0 : HUGE_VAL;
+    for (std::size_t i = 0; i < fv.size() && i < ev[qi].size(); ++i)
+      err = std::max(err, std::fabs(fv[i] - ev[qi][i]) / (ev[qi][i] != 0 ? std::fabs(ev[qi][i]) : ev[qi][0]));
+    tfs.push_back(tf[qi]);
+    fs_fail += fs[qi].failures.size();
     fs_err = std::max(fs_err, err);
-    const int reps = 10;
-    auto t0 = Clock::now();
-    for (int s = 0; s < reps; ++s)
-      mc->estimate({c.scene.triangles, rays}, c.kernel, q.x, c.observer, q.ancestors, qi, {512, std::uint64_t(s)});
-    const double m = since(t0) / reps;
-    te.push_back(e);
-    tm.push_back(m);
-    ratio.push_back(e / m);
+    te.push_back(e[qi]);
+    tm.push_back(m[qi]);
+    ratio.push_back(e[qi] / m[qi]);
     std::printf("    %s query %zu: exact %.3g s, mc(512) %.3g s, exact/mc %.1f; float-split %.3g s (exact/float-split %.1f), "
-                "%zu failures, error %.2g\n", label.c_str(), qi, e, m, e / m, tf, e / tf, fs.failures.size(), err);
+                "%zu failures, error %.2g\n", label.c_str(), qi, e[qi], m[qi], e[qi] / m[qi], tf[qi], e[qi] / tf[qi],
+                fs[qi].failures.size(), err);
   }
   double se = 0, sm = 0;
   for (std::size_t i = 0; i < te.size(); ++i) se += te[i], sm += tm[i];
   // The same exact queries on 2 cores: queries in parallel (and receivers within each).
-  double t2 = 0;
+  double t2 = HUGE_VAL;
   {
     tbb::task_arena two(2);
-    auto t0 = Clock::now();
-    two.execute([&] {
-      tbb::parallel_for(std::size_t(0), c.queries.size(), [&](std::size_t qi) { exact_time(ref, c, c.queries[qi]); },
-                        tbb::simple_partitioner());
-    });
-    t2 = since(t0);
+    for (int round = 0; round < kSetRounds; ++round) {
+      auto t0 = Clock::now();
+      two.execute([&] {
+        tbb::parallel_for(std::size_t(0), c.queries.size(), [&](std::size_t qi) { exact_time(ref, c, c.queries[qi]); },
+                          tbb::simple_partitioner());
+      });
+      t2 = std::min(t2, since(t0));
+    }
   }
-  std::printf("[6] %s (%zu queries, h = %g): exact per query %.3g..%.3g s (median %.3g), mc(512) median %.3g s; "
+  std::printf("[6] %s (%zu queries, h = %g; every time the best of %d): exact per query %.3g..%.3g s (median %.3g), mc(512) median %.3g s; "
               "exact/mc median %.1f, total %.1f; exact on 2 cores %.3g s against %.3g s on one (speed-up %.2f)\n",
-              label.c_str(), c.queries.size(), c.kernel.h[0], *std::min_element(te.begin(), te.end()),
+              label.c_str(), c.queries.size(), c.kernel.h[0], kSetRounds, *std::min_element(te.begin(), te.end()),
               *std::max_element(te.begin(), te.end()), median(te), median(tm), median(ratio), se / sm, t2, se, se / t2);
   const double sf = std::accumulate(tfs.begin(), tfs.end(), 0.0);
   std::printf("[6] %s float-split: %.3g s in all against exact's %.3g s (exact / float-split %.1f), median %.3g s; "
