@@ -286,7 +286,7 @@ double median(std::vector<double> v) {
 void bench_query_set(const Case& c, const std::string& label, const fast::EmbreeScene& rays, const fast::TriangleBvh& bvh,
                      const ExactReference& ref) {
   auto mc = fast::make_estimator("mc");
-  std::vector<double> te, tm, ratio, tfs;
+  std::vector<double> ratio;
   std::size_t fs_fail = 0;
   double fs_err = 0;
   const fast::FastScene fscene{c.scene.triangles, rays, &bvh};
@@ -318,18 +318,15 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
     double err = fv.size() == ev[qi].size() ? 0 : HUGE_VAL;
     for (std::size_t i = 0; i < fv.size() && i < ev[qi].size(); ++i)
       err = std::max(err, std::fabs(fv[i] - ev[qi][i]) / (ev[qi][i] != 0 ? std::fabs(ev[qi][i]) : ev[qi][0]));
-    tfs.push_back(tf[qi]);
     fs_fail += fs[qi].failures.size();
     fs_err = std::max(fs_err, err);
-    te.push_back(e[qi]);
-    tm.push_back(m[qi]);
     ratio.push_back(e[qi] / m[qi]);
     std::printf("    %s query %zu: exact %.3g s, mc(512) %.3g s, exact/mc %.1f; float-split %.3g s (exact/float-split %.1f), "
                 "%zu failures, error %.2g\n", label.c_str(), qi, e[qi], m[qi], e[qi] / m[qi], tf[qi], e[qi] / tf[qi],
                 fs[qi].failures.size(), err);
   }
   double se = 0, sm = 0;
-  for (std::size_t i = 0; i < te.size(); ++i) se += te[i], sm += tm[i];
+  for (std::size_t i = 0; i < nq; ++i) se += e[i], sm += m[i];
   // The same exact queries on 2 cores: queries in parallel (and receivers within each).
   double t2 = HUGE_VAL;
   {
@@ -345,12 +342,12 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
   }
   std::printf("[6] %s (%zu queries, h = %g; every time the best of %d): exact per query %.3g..%.3g s (median %.3g), mc(512) median %.3g s; "
               "exact/mc median %.1f, total %.1f; exact on 2 cores %.3g s against %.3g s on one (speed-up %.2f)\n",
-              label.c_str(), c.queries.size(), c.kernel.h[0], kSetRounds, *std::min_element(te.begin(), te.end()),
-              *std::max_element(te.begin(), te.end()), median(te), median(tm), median(ratio), se / sm, t2, se, se / t2);
-  const double sf = std::accumulate(tfs.begin(), tfs.end(), 0.0);
+              label.c_str(), c.queries.size(), c.kernel.h[0], kSetRounds, *std::min_element(e.begin(), e.end()),
+              *std::max_element(e.begin(), e.end()), median(e), median(m), median(ratio), se / sm, t2, se, se / t2);
+  const double sf = std::accumulate(tf.begin(), tf.end(), 0.0);
   std::printf("[6] %s float-split: %.3g s in all against exact's %.3g s (exact / float-split %.1f), median %.3g s; "
               "%zu failures; largest error against exact %.2g\n",
-              label.c_str(), sf, se, se / sf, median(tfs), fs_fail, fs_err);
+              label.c_str(), sf, se, se / sf, median(tf), fs_fail, fs_err);
 }
 
 // The set as a case file (so that `vkd factor` can run it), next to the benchmark's binary.
