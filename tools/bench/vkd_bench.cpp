@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <optional>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -257,7 +258,8 @@ void bench_grazing() {
 
 // 6. The exact-speed issue's three Sponza query sets: exact (the query and the correct rounding
 // of every factor, as `vkd factor` does) against mc at 512 samples, per query on one core, in the
-// same run; the median and total ratios; then the exact set on 2 cores (queries in parallel).
+// same run; the median and total ratios; F(B) alone (the same query without an observer) against
+// mc likewise; then the exact set on 2 cores (queries in parallel).
 // Each time is the best of kSetRounds rounds over the set (exact, float-split: one query each; mc:
 // the mean of 10 estimates), taken alike for all three, so that the VM's bursts of noise (single
 // runs moved a ratio by up to 1.5x) do not land on one side of a ratio.
@@ -277,6 +279,19 @@ double exact_time(const ExactReference& ref, const Case& c, const Query& q, std:
   return t;
 }
 
+// The same query with no observer: the box's receivers (the scene's triangles clipped to B(x))
+// and the correct rounding of the full factor F(B) alone, the part of every exact query that no
+// visibility work can avoid. Its time against mc's says how much of the exact/mc budget is left
+// for visibility.
+double full_only_time(const ExactReference& ref, const Case& c, const Query& q) {
+  auto t0 = Clock::now();
+  const ExactQueryResult r = ref.query(c.kernel, q.x, std::nullopt, {}, {});
+  const double sink = r.full.factor.to_double() + r.full.area.to_double();
+  const double t = since(t0);
+  if (!(sink >= 0)) std::printf("    (negative factor?)\n");
+  return t;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
@@ -286,7 +301,7 @@ double median(std::vector<double> v) {
 void bench_query_set(const Case& c, const std::string& label, const fast::EmbreeScene& rays, const fast::TriangleBvh& bvh,
                      const ExactReference& ref) {
   auto mc = fast::make_estimator("mc");
-  std::vector<double> ratio;
+  std::vector<double> ratio, full_ratio;
   std::size_t fs_fail = 0;
   double fs_err = 0;
   const fast::FastScene fscene{c.scene.triangles, rays, &bvh};
@@ -294,7 +309,7 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
   // Rounds outside, queries inside: a burst of noise then hits one round of several queries, not
   // every round of one.
   const std::size_t nq = c.queries.size();
-  std::vector<double> e(nq, HUGE_VAL), tf(nq, HUGE_VAL), m(nq, HUGE_VAL);
+  std::vector<double> e(nq, HUGE_VAL), tf(nq, HUGE_VAL), m(nq, HUGE_VAL), ef(nq, HUGE_VAL);
   std::vector<std::vector<double>> ev(nq);
   std::vector<fast::FloatSplitEstimate> fs(nq);
   const int reps = 10;
@@ -302,6 +317,7 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
     for (std::size_t qi = 0; qi < nq; ++qi) {
       const Query& q = c.queries[qi];
       one.execute([&] { e[qi] = std::min(e[qi], exact_time(ref, c, q, &ev[qi])); });
+      one.execute([&] { ef[qi] = std::min(ef[qi], full_only_time(ref, c, q)); });
       // float-split on the same query (one core)
       const auto tf0 = Clock::now();
       one.execute([&] { fs[qi] = fast::float_split(fscene, c.kernel, q.x, c.observer, q.ancestors); });
@@ -321,9 +337,10 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
     fs_fail += fs[qi].failures.size();
     fs_err = std::max(fs_err, err);
     ratio.push_back(e[qi] / m[qi]);
-    std::printf("    %s query %zu: exact %.3g s, mc(512) %.3g s, exact/mc %.1f; float-split %.3g s (exact/float-split %.1f), "
-                "%zu failures, error %.2g\n", label.c_str(), qi, e[qi], m[qi], e[qi] / m[qi], tf[qi], e[qi] / tf[qi],
-                fs[qi].failures.size(), err);
+    full_ratio.push_back(ef[qi] / m[qi]);
+    std::printf("    %s query %zu: exact %.3g s, mc(512) %.3g s, exact/mc %.1f (F(B) alone %.3g s, /mc %.1f); float-split %.3g s "
+                "(exact/float-split %.1f), %zu failures, error %.2g\n", label.c_str(), qi, e[qi], m[qi], e[qi] / m[qi], ef[qi],
+                ef[qi] / m[qi], tf[qi], e[qi] / tf[qi], fs[qi].failures.size(), err);
   }
   double se = 0, sm = 0;
   for (std::size_t i = 0; i < nq; ++i) se += e[i], sm += m[i];
@@ -344,6 +361,10 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
               "exact/mc median %.1f, total %.1f; exact on 2 cores %.3g s against %.3g s on one (speed-up %.2f)\n",
               label.c_str(), c.queries.size(), c.kernel.h[0], kSetRounds, *std::min_element(e.begin(), e.end()),
               *std::max_element(e.begin(), e.end()), median(e), median(m), median(ratio), se / sm, t2, se, se / t2);
+  const double sef = std::accumulate(ef.begin(), ef.end(), 0.0);
+  std::printf("[6] %s F(B) alone (no observer: the receivers and the full factor, what every exact query does before any "
+              "visibility): %.3g s in all, %.0f%% of exact's; F(B)/mc median %.1f, total %.1f\n",
+              label.c_str(), sef, 100 * sef / se, median(full_ratio), sef / sm);
   const double sf = std::accumulate(tf.begin(), tf.end(), 0.0);
   std::printf("[6] %s float-split: %.3g s in all against exact's %.3g s (exact / float-split %.1f), median %.3g s; "
               "%zu failures; largest error against exact %.2g\n",
