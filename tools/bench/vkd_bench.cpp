@@ -283,10 +283,12 @@ double exact_time(const ExactReference& ref, const Case& c, const Query& q, std:
 // and the correct rounding of the full factor F(B) alone, the part of every exact query that no
 // visibility work can avoid. Its time against mc's says how much of the exact/mc budget is left
 // for visibility.
-double full_only_time(const ExactReference& ref, const Case& c, const Query& q) {
+// `full`: the rounded F(B), which the caller checks against the whole query's.
+double full_only_time(const ExactReference& ref, const Case& c, const Query& q, double& full) {
   auto t0 = Clock::now();
   const ExactQueryResult r = ref.query(c.kernel, q.x, std::nullopt, {}, {});
-  const double sink = r.full.factor.to_double() + r.full.area.to_double();
+  full = r.full.factor.to_double();
+  const double sink = full + r.full.area.to_double();
   const double t = since(t0);
   if (!(sink >= 0)) std::printf("    (negative factor?)\n");
   return t;
@@ -309,7 +311,7 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
   // Rounds outside, queries inside: a burst of noise then hits one round of several queries, not
   // every round of one.
   const std::size_t nq = c.queries.size();
-  std::vector<double> e(nq, HUGE_VAL), tf(nq, HUGE_VAL), m(nq, HUGE_VAL), ef(nq, HUGE_VAL);
+  std::vector<double> e(nq, HUGE_VAL), tf(nq, HUGE_VAL), m(nq, HUGE_VAL), ef(nq, HUGE_VAL), full(nq, 0);
   std::vector<std::vector<double>> ev(nq);
   std::vector<fast::FloatSplitEstimate> fs(nq);
   const int reps = 10;
@@ -317,7 +319,7 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
     for (std::size_t qi = 0; qi < nq; ++qi) {
       const Query& q = c.queries[qi];
       one.execute([&] { e[qi] = std::min(e[qi], exact_time(ref, c, q, &ev[qi])); });
-      one.execute([&] { ef[qi] = std::min(ef[qi], full_only_time(ref, c, q)); });
+      one.execute([&] { ef[qi] = std::min(ef[qi], full_only_time(ref, c, q, full[qi])); });
       // float-split on the same query (one core)
       const auto tf0 = Clock::now();
       one.execute([&] { fs[qi] = fast::float_split(fscene, c.kernel, q.x, c.observer, q.ancestors); });
@@ -338,6 +340,9 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
     fs_err = std::max(fs_err, err);
     ratio.push_back(e[qi] / m[qi]);
     full_ratio.push_back(ef[qi] / m[qi]);
+    if (ev[qi].empty() || full[qi] != ev[qi][0])
+      std::printf("    %s query %zu: F(B) without the observer differs from the whole query's (%.17g, %.17g)\n", label.c_str(),
+                  qi, full[qi], ev[qi].empty() ? NAN : ev[qi][0]);
     std::printf("    %s query %zu: exact %.3g s, mc(512) %.3g s, exact/mc %.1f (F(B) alone %.3g s, /mc %.1f); float-split %.3g s "
                 "(exact/float-split %.1f), %zu failures, error %.2g\n", label.c_str(), qi, e[qi], m[qi], e[qi] / m[qi], ef[qi],
                 ef[qi] / m[qi], tf[qi], e[qi] / tf[qi], fs[qi].failures.size(), err);
