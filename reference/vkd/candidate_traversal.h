@@ -1,6 +1,5 @@
 // candidate_traversal.h: the AABB tree over the scene and its traversal by a convex polytope (occluder candidates).
-// Internal to the exact reference: included by reference/vkd/exact_domains.cpp only (one CGAL
-// translation unit).
+// Internal to the exact reference: included by the engine's files (exact_engine.h) only.
 #pragma once
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>

@@ -80,7 +80,7 @@ std::vector<Vec3> lift_ring(const PlaneFrame<Q>& f, const QRing& r) {
   std::vector<Vec3> out;
   for (const auto& p : r) {
     Q3 P = f.lift(p);
-    out.push_back({round_to_double(P[0]), round_to_double(P[1]), round_to_double(P[2])});  // as the pieces' rings (exact_domains.cpp)
+    out.push_back({round_to_double(P[0]), round_to_double(P[1]), round_to_double(P[2])});  // as the pieces' rings (exact_receivers.cpp, integrate)
   }
   return out;
 }

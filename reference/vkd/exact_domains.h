@@ -1,5 +1,5 @@
 // exact_domains.h: exact kernel domains and normalization factors (the reference). No CGAL type
-// appears in this header: CGAL stays inside exact_domains.cpp.
+// appears in this header: CGAL stays inside the engine's files (exact_engine.h lists them).
 #pragma once
 #include <cstddef>
 #include <memory>

@@ -1,6 +1,7 @@
 // exact_piece.h: the exact geometry of one domain piece and its closed-form integral. No CGAL type
-// appears here; it is shared by exact_domains.cpp (which builds pieces) and exact_cells.cpp
-// (which splits them into convex cells), so that both integrate by the very same formula.
+// appears here; it is shared by the engine (exact_receivers.cpp integrates pieces) and
+// exact_cells.cpp (which splits them into convex cells), so that both integrate by the very same
+// formula.
 #pragma once
 #include <gmpxx.h>
 

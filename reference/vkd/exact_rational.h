@@ -1,6 +1,5 @@
 // exact_rational.h: exact rationals and the certified floating-point filters on them (half-spaces, 3-D clipping, rings).
-// Internal to the exact reference: included by reference/vkd/exact_domains.cpp only (one CGAL
-// translation unit).
+// Internal to the exact reference: included by the engine's files (exact_engine.h) only.
 #pragma once
 #include <gmpxx.h>
 
@@ -30,11 +29,11 @@ using IK = cgal::InputKernel;
 using EFT = EK::FT;
 using EP2 = EK::Point_2;
 
-Q3 q3(const Vec3& v) { return {Q(v[0]), Q(v[1]), Q(v[2])}; }
+inline Q3 q3(const Vec3& v) { return {Q(v[0]), Q(v[1]), Q(v[2])}; }
 
 // Conservative double bounds of a rational (outward by one ulp).
-double down(const Q& q) { return std::nextafter(q.get_d(), -HUGE_VAL); }
-double up(const Q& q) { return std::nextafter(q.get_d(), HUGE_VAL); }
+inline double down(const Q& q) { return std::nextafter(q.get_d(), -HUGE_VAL); }
+inline double up(const Q& q) { return std::nextafter(q.get_d(), HUGE_VAL); }
 
 // Certified interval arithmetic (a filter, never a decision), unprotected: every operation
 // assumes rounding towards +infinity, so an IVU is only ever computed inside a
@@ -44,7 +43,7 @@ double up(const Q& q) { return std::nextafter(q.get_d(), HUGE_VAL); }
 // the operation.) Conversions (ivu, IVU(double)) are exact or outward in any mode.
 using IVU = CGAL::Interval_nt<false>;
 using IVU3 = std::array<IVU, 3>;
-IVU ivu(const Q& q) { return rational_interval(q); }
+inline IVU ivu(const Q& q) { return rational_interval(q); }
 
 // The coordinates of a point of intervals: a pair (IVU, IVU), or CGAL's interval approximation
 // of an exact point (CGAL::approx).
@@ -147,7 +146,7 @@ struct Halfspace {
 // box exceeds the one at n~'s corner by at most ne_m max(|lo_m - o_m|, |hi_m - o_m|) <= ne_m
 // (2 M_m + |o_m|) for a box inside [-M, M]: h.slack, rounded up. The bound is only ever used to
 // prune (a node certainly outside), never to decide a predicate.
-double upper_bound_on_box(const Halfspace& h, const CGAL::Bbox_3& b) {
+inline double upper_bound_on_box(const Halfspace& h, const CGAL::Bbox_3& b) {
   double sum = 0, mag = 0;
   for (int m = 0; m < 3; ++m) {
     const double c = h.nd[m] >= 0 ? b.max(m) : b.min(m);
@@ -159,7 +158,7 @@ double upper_bound_on_box(const Halfspace& h, const CGAL::Bbox_3& b) {
 
 // Clips a convex 3-D polygon by f >= 0 (Sutherland-Hodgman, exact). An interval filter first
 // settles the common cases where every vertex is certainly inside or certainly outside.
-std::vector<Q3> clip3(const std::vector<Q3>& poly, const Halfspace& h) {
+inline std::vector<Q3> clip3(const std::vector<Q3>& poly, const Halfspace& h) {
   std::vector<Q3> out;
   const std::size_t n = poly.size();
   if (n == 0) return out;
@@ -202,7 +201,7 @@ std::vector<Q3> clip3(const std::vector<Q3>& poly, const Halfspace& h) {
 // negative), the interval vertices hold clip3's exact vertices one to one, and clip3's result has
 // at most as many (it only drops repeats); any uncertain sign ends the filter. Only inside a
 // CGAL::Protect_FPU_rounding<true> scope.
-bool clip3_certainly_empty(const Triangle& tri, const std::vector<const Halfspace*>& hs) {
+inline bool clip3_certainly_empty(const Triangle& tri, const std::vector<const Halfspace*>& hs) {
   std::vector<IVU3> poly, next;
   poly.reserve(8);
   next.reserve(8);
@@ -259,11 +258,11 @@ std::vector<P> simplify_ring(const std::vector<P>& in, const Collinear& collinea
   if (r.size() < 3) r.clear();
   return r;
 }
-QRing simplify_ring(const QRing& in) {
+inline QRing simplify_ring(const QRing& in) {
   return simplify_ring(in, [](const QP2& a, const QP2& b, const QP2& c) { return cross2(a, b, c) == 0; });
 }
 
-Q ring_area2(const QRing& r) {
+inline Q ring_area2(const QRing& r) {
   Q s = 0;
   for (std::size_t i = 0; i < r.size(); ++i) {
     const QP2& a = r[i];

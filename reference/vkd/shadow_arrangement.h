@@ -1,6 +1,5 @@
 // shadow_arrangement.h: shadows on a receiver (oriented edges, shared edges cancelled) and the visible region an arrangement of them leaves (winding_arrangement.h builds it).
-// Internal to the exact reference: included by reference/vkd/exact_domains.cpp only (one CGAL
-// translation unit).
+// Internal to the exact reference: included by the engine's files (exact_engine.h) only.
 #pragma once
 #include <map>
 #include <optional>
@@ -108,7 +107,7 @@ struct ShadowSet {
   }
 };
 
-EP2 ep2(const QP2& p) { return EP2(EFT(p[0]), EFT(p[1])); }
+inline EP2 ep2(const QP2& p) { return EP2(EFT(p[0]), EFT(p[1])); }
 
 // The visible region of a receiver as one arrangement left it, for the next viewpoint (an
 // ancestor: V(y, x, a) is what a's shadows leave of it): the boundary edges of its visible faces,
@@ -120,7 +119,7 @@ struct VisibleRegion {
 };
 
 // Sign of the orientation of c relative to the directed line a->b.
-int orient(const EP2& a, const EP2& b, const EP2& c) { return int(CGAL::orientation(a, b, c)); }
+inline int orient(const EP2& a, const EP2& b, const EP2& c) { return int(CGAL::orientation(a, b, c)); }
 
 // True when some edge line of the convex counter-clockwise polygon A has every point of B on its
 // closed outer side; `outside(a, b, p)` says p is on that side of the directed line a->b (for
@@ -144,7 +143,7 @@ using IV2 = std::array<IVU, 2>;
 
 // overlap_with_area (below) on interval points that hold the exact ones: its exact answer when
 // every orientation it depends on is certain, else nullopt. Only inside an upward-rounding scope.
-std::optional<bool> overlap_with_area_iv(const std::vector<IV2>& P, const std::vector<IV2>& C) {
+inline std::optional<bool> overlap_with_area_iv(const std::vector<IV2>& P, const std::vector<IV2>& C) {
   // Some edge line of A has all of B on its closed outer side: true, false, or unknown.
   auto separates = [](const std::vector<IV2>& A, const std::vector<IV2>& B) -> std::optional<bool> {
     bool unknown = false;
@@ -175,7 +174,7 @@ std::optional<bool> overlap_with_area_iv(const std::vector<IV2>& P, const std::v
 
 // True when the convex counter-clockwise polygons P and C overlap with positive area: no edge line
 // of either one has the other entirely on its closed outer side.
-bool overlap_with_area(const std::vector<EP2>& P, const std::vector<EP2>& C) {
+inline bool overlap_with_area(const std::vector<EP2>& P, const std::vector<EP2>& C) {
   auto outside = [](const EP2& a, const EP2& b, const EP2& p) { return orient(a, b, p) <= 0; };
   return !edge_separates(P, C, outside) && !edge_separates(C, P, outside);
 }

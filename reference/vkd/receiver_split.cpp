@@ -1,0 +1,203 @@
+// receiver_split.cpp: the visible and hidden parts of one receiver: one arrangement of its
+// boundary (or of an earlier visible region) and the surviving shadow edges, faces labelled by
+// winding numbers (winding_arrangement.h), fenced where a seed of known winding allows; each
+// visible or hidden face integrated (see exact_engine.h for the engine's other steps).
+#include "vkd/exact_engine.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace vkd {
+
+namespace {
+
+// Bounds (x lo, x hi, y lo, y hi) of a visible region in its receiver's frame (its vertices'
+// interval bounds): they hold the region. Empty when they enclose no area.
+std::optional<std::array<double, 4>> region_bounds(const VisibleRegion& g) {
+  std::array<double, 4> b{HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+  for (const auto& e : g.edges)
+    for (const EP2* p : {&e.first, &e.second}) {
+      const auto& a = CGAL::approx(*p);
+      b[0] = std::min(b[0], a.x().inf()), b[1] = std::max(b[1], a.x().sup());
+      b[2] = std::min(b[2], a.y().inf()), b[3] = std::max(b[3], a.y().sup());
+    }
+  if (!(b[0] < b[1] && b[2] < b[3])) return std::nullopt;
+  return b;
+}
+
+// The same box as a counter-clockwise polygon of point intervals.
+std::vector<IV2> box_polygon(const std::array<double, 4>& b) {
+  return {{IVU(b[0]), IVU(b[2])}, {IVU(b[1]), IVU(b[2])}, {IVU(b[1]), IVU(b[3])}, {IVU(b[0]), IVU(b[3])}};
+}
+
+// The box b widened on every side by a power of two near 1/256 of its extent (so that its sides
+// stay clear of the edges of what it was drawn around). It holds b: x - m with m > 0 rounds to a
+// double <= x, and x + m to one >= x.
+std::array<double, 4> widened(const std::array<double, 4>& b) {
+  const double m = std::ldexp(1.0, std::ilogb(std::max(b[1] - b[0], b[3] - b[2])) - 8);
+  return {b[0] - m, b[1] + m, b[2] - m, b[3] + m};
+}
+
+}  // namespace
+
+namespace exact_detail {
+
+std::vector<IV2> box_around(const VisibleRegion& g) {
+  const std::optional<std::array<double, 4>> b = region_bounds(g);
+  return b ? box_polygon(*b) : std::vector<IV2>{};
+}
+
+}  // namespace exact_detail
+
+std::optional<WindingSeed> ExactReference::Impl::fence(const Receiver& r, const std::vector<const ShadowSet*>& sets,
+                                                       const VisibleRegion* within, std::size_t receiver_curves,
+                                                       std::vector<WCurve>& curves) const {
+  if (!r.filters) return std::nullopt;
+  std::array<double, 4> b;  // a box that holds the fence
+  QP2 centre;
+  std::vector<IV2> fence_iv;  // the fence's corners as intervals (counter-clockwise)
+  if (within) {
+    const std::optional<std::array<double, 4>> rb = region_bounds(*within);
+    if (!rb) return std::nullopt;
+    b = widened(*rb);
+    centre = {(Q(b[0]) + b[1]) / 2, (Q(b[2]) + b[3]) / 2};
+    fence_iv = box_polygon(b);
+    // The centre on no edge of the region (on none of their lines, to be simple).
+    const EP2 c = ep2(centre);
+    const auto& ci = CGAL::approx(c);
+    for (std::size_t i = 0; i < receiver_curves; ++i) {
+      const auto &p = CGAL::approx(curves[i].a), &q = CGAL::approx(curves[i].b);
+      bool decided;
+      {
+        CGAL::Protect_FPU_rounding<true> upward;
+        const IVU o = orient_iv(p, q, ci);
+        decided = o.inf() > 0 || o.sup() < 0;
+      }
+      if (!decided && CGAL::orientation(curves[i].a, curves[i].b, c) == CGAL::COLLINEAR) return std::nullopt;
+    }
+  } else {  // the cover's bounds; the centroid of the ring's vertices (convex: strictly inside)
+    b = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+    for (const auto& p : r.cover_iv)
+      for (int m = 0; m < 2; ++m) b[2 * m] = std::min(b[2 * m], p[m].inf()), b[2 * m + 1] = std::max(b[2 * m + 1], p[m].sup());
+    centre = {0, 0};
+    for (const auto& p : r.ring) centre[0] += p[0], centre[1] += p[1];
+    centre[0] /= Q(long(r.ring.size())), centre[1] /= Q(long(r.ring.size()));
+    for (const auto& p : r.ring) fence_iv.push_back({ivu(p[0]), ivu(p[1])});
+  }
+  const EP2 c = ep2(centre);
+  int w = 0;
+  for (const ShadowSet* s : sets) {
+    const std::optional<int> ws = s->winding_at(c);
+    if (!ws) return std::nullopt;
+    w += *ws;
+  }
+  if (within) {  // the rectangle's sides as fence curves (exact doubles)
+    const std::array<EP2, 4> corner{EP2(EFT(b[0]), EFT(b[2])), EP2(EFT(b[1]), EFT(b[2])), EP2(EFT(b[1]), EFT(b[3])),
+                                    EP2(EFT(b[0]), EFT(b[3]))};
+    for (std::size_t k = 0; k < 4; ++k) curves.push_back({corner[k], corner[(k + 1) % 4], Winding{0, 0, 1}, std::nullopt});
+  }
+  // The shadow curves trimmed to the box widened once more (their ends then stay clear of the
+  // fence's edges): nothing inside the fence changes.
+  const std::array<double, 4> trim = widened(b);
+  std::size_t k = 0;
+  CGAL::Protect_FPU_rounding<true> upward;
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    const WCurve& cv = curves[i];
+    const bool shadow_only = cv.w.receiver == 0 && cv.w.fence == 0;
+    const auto &p = CGAL::approx(cv.a), &q = CGAL::approx(cv.b);
+    bool misses = shadow_only &&
+                  ((p.x().sup() < b[0] && q.x().sup() < b[0]) || (p.x().inf() > b[1] && q.x().inf() > b[1]) ||
+                   (p.y().sup() < b[2] && q.y().sup() < b[2]) || (p.y().inf() > b[3] && q.y().inf() > b[3]));
+    // Or both ends certainly on the outer side of one edge line of the (convex) fence.
+    for (std::size_t e = 0; e < fence_iv.size() && shadow_only && !misses; ++e) {
+      const IV2 &u = fence_iv[e], &v = fence_iv[(e + 1) % fence_iv.size()];
+      misses = orient_iv(u, v, p).sup() < 0 && orient_iv(u, v, q).sup() < 0;
+    }
+    if (misses) continue;
+    if (k != i) curves[k] = std::move(curves[i]);
+    if (shadow_only) trim_to_rectangle(curves[k], trim);
+    ++k;
+  }
+  curves.resize(k);
+  return WindingSeed{c, w};
+}
+
+bool ExactReference::Impl::split_receiver(const Receiver& r, const std::vector<const ShadowSet*>& sets,
+                                          const std::shared_ptr<const PieceBox>& box, bool keep, Domain* vis,
+                                          Domain* hid, const VisibleRegion* within, VisibleRegion* region) const {
+  bool none = true;
+  for (const ShadowSet* s : sets) {
+    if (s->hides_all) {
+      if (hid) append(*hid, r.whole);
+      return false;
+    }
+    none = none && s->no_edges();
+  }
+  if (none) {
+    if (vis) append(*vis, r.whole);
+    return true;
+  }
+  std::vector<WCurve> curves;
+  std::map<ShadowSet::Key, EP2> canon;  // one object per viewpoint-independent point across the sets
+  // A receiver's own ring is also the fence of a seeded walk (below); an earlier region is not
+  // (it need not be connected).
+  auto receiver_edge = [&](const EP2& a, const EP2& b) {  // inside on its left
+    curves.push_back({a, b, Winding{0, 1, within ? 0 : 1}, std::nullopt});
+  };
+  if (within) {
+    canon = within->canon;
+    for (const auto& e : within->edges) receiver_edge(e.first, e.second);
+  } else {
+    std::vector<EP2> ring;
+    for (const auto& p : r.ring) ring.push_back(ep2(p));
+    for (std::size_t k = 0; k < ring.size(); ++k) receiver_edge(ring[k], ring[(k + 1) % ring.size()]);
+  }
+  const std::size_t receiver_curves = curves.size();
+  for (const ShadowSet* s : sets) s->curves(curves, canon);
+  const std::optional<WindingSeed> seed = fence(r, sets, within, receiver_curves, curves);
+  WindingFaces arr;
+  winding_faces(curves, arr, seed);
+  if (r.work) {
+    ++r.work->arrangements;
+    r.work->curves += arr.curves;
+    r.work->edges += arr.edges;
+  }
+  WindingContext& pts = arr.points;
+  // A face's ring without its collinear vertices (decided exactly; a dropped vertex that no
+  // predicate needed exactly is never evaluated), in exact rationals.
+  auto ring_of = [&](const std::vector<int>& ids) {
+    QRing q;
+    for (int i : simplify_ring(ids, [&](int a, int b, int c) { return pts.collinear(a, b, c); })) q.push_back(pts.exact(i));
+    return q;
+  };
+  if (region) {
+    region->valid = true;
+    region->canon = std::move(canon);
+  }
+  bool visible = false;
+  for (const WindingFace& f : arr.faces) {
+    const Region g = f.region;
+    visible = visible || g == Region::Visible;
+    if (region && g == Region::Visible) {  // the face lies on the left of each of its edges
+      auto add = [&](const std::vector<int>& ids) {
+        for (std::size_t k = 0; k < ids.size(); ++k) region->edges.emplace_back(pts.object(ids[k]), pts.object(ids[(k + 1) % ids.size()]));
+      };
+      for (const auto& c : f.outer) add(c);
+      for (const auto& c : f.holes) add(c);
+    }
+    Domain* d = g == Region::Visible ? vis : g == Region::Hidden ? hid : nullptr;
+    if (!d) continue;
+    std::vector<QRing> rings;
+    for (const auto& c : f.outer) rings.push_back(ring_of(c));
+    if (rings.empty() || rings[0].empty()) continue;
+    for (const auto& c : f.holes) {
+      QRing h = ring_of(c);
+      if (!h.empty()) rings.push_back(std::move(h));
+    }
+    integrate(r.plane, rings, box, r.t, keep, *d, r.filters);
+  }
+  return visible;
+}
+
+}  // namespace vkd
