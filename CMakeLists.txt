@@ -92,7 +92,8 @@ vkd_library(src/vkd SOURCES
   PRIVATE OpenMeshCore OpenSSL::Crypto)
 
 # --- exact reference: the only code that names a CGAL kernel -------------------------------
-vkd_library(reference/vkd SOURCES exact_domains.cpp exact_receivers.cpp receiver_shadows.cpp receiver_split.cpp exact_cells.cpp cover_guess.cpp cover_check.cpp winding_arrangement.cpp
+vkd_library(reference/vkd SOURCES exact_domains.cpp exact_receivers.cpp receiver_shadows.cpp receiver_split.cpp
+  exact_cells.cpp cover_guess.cpp cover_check.cpp winding_arrangement.cpp
   PUBLIC vkd_core PRIVATE CGAL::CGAL TBB::tbb)
 target_compile_definitions(vkd_reference PRIVATE CGAL_USE_GMPXX=1)
 
