@@ -265,9 +265,15 @@ void bench_grazing() {
 // runs moved a ratio by up to 1.5x) do not land on one side of a ratio.
 constexpr int kSetRounds = 5;
 // The exact factors (full, observer, ancestors) of one query, rounded to double, and its time.
-double exact_time(const ExactReference& ref, const Case& c, const Query& q, std::vector<double>* values = nullptr) {
+// `views` false: the same query with no observer, so only the box's receivers (the scene's
+// triangles clipped to B(x)) and the correct rounding of F(B): the part of every exact query that
+// no visibility work can avoid (its time against mc's says how much of the exact/mc budget is
+// left for visibility); `values` is then {F(B)}.
+double exact_time(const ExactReference& ref, const Case& c, const Query& q, std::vector<double>* values = nullptr,
+                  bool views = true) {
   auto t0 = Clock::now();
-  const ExactQueryResult r = ref.query(c.kernel, q.x, c.observer, q.ancestors, {});
+  const ExactQueryResult r =
+      views ? ref.query(c.kernel, q.x, c.observer, q.ancestors, {}) : ref.query(c.kernel, q.x, std::nullopt, {}, {});
   std::vector<double> v = rounded_factors(r);
   double sink = r.full.area.to_double();
   for (double f : v) sink += f;
@@ -276,21 +282,6 @@ double exact_time(const ExactReference& ref, const Case& c, const Query& q, std:
   const double t = since(t0);
   if (!(sink >= 0)) std::printf("    (negative factor?)\n");
   if (values) *values = std::move(v);
-  return t;
-}
-
-// The same query with no observer: the box's receivers (the scene's triangles clipped to B(x))
-// and the correct rounding of the full factor F(B) alone, the part of every exact query that no
-// visibility work can avoid. Its time against mc's says how much of the exact/mc budget is left
-// for visibility.
-// `full`: the rounded F(B), which the caller checks against the whole query's.
-double full_only_time(const ExactReference& ref, const Case& c, const Query& q, double& full) {
-  auto t0 = Clock::now();
-  const ExactQueryResult r = ref.query(c.kernel, q.x, std::nullopt, {}, {});
-  full = r.full.factor.to_double();
-  const double sink = full + r.full.area.to_double();
-  const double t = since(t0);
-  if (!(sink >= 0)) std::printf("    (negative factor?)\n");
   return t;
 }
 
@@ -311,15 +302,15 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
   // Rounds outside, queries inside: a burst of noise then hits one round of several queries, not
   // every round of one.
   const std::size_t nq = c.queries.size();
-  std::vector<double> e(nq, HUGE_VAL), tf(nq, HUGE_VAL), m(nq, HUGE_VAL), ef(nq, HUGE_VAL), full(nq, 0);
-  std::vector<std::vector<double>> ev(nq);
+  std::vector<double> e(nq, HUGE_VAL), tf(nq, HUGE_VAL), m(nq, HUGE_VAL), ef(nq, HUGE_VAL);
+  std::vector<std::vector<double>> ev(nq), evf(nq);  // the factors of the whole query, and F(B) alone
   std::vector<fast::FloatSplitEstimate> fs(nq);
   const int reps = 10;
   for (int round = 0; round < kSetRounds; ++round)
     for (std::size_t qi = 0; qi < nq; ++qi) {
       const Query& q = c.queries[qi];
       one.execute([&] { e[qi] = std::min(e[qi], exact_time(ref, c, q, &ev[qi])); });
-      one.execute([&] { ef[qi] = std::min(ef[qi], full_only_time(ref, c, q, full[qi])); });
+      one.execute([&] { ef[qi] = std::min(ef[qi], exact_time(ref, c, q, &evf[qi], false)); });
       // float-split on the same query (one core)
       const auto tf0 = Clock::now();
       one.execute([&] { fs[qi] = fast::float_split(fscene, c.kernel, q.x, c.observer, q.ancestors); });
@@ -340,9 +331,9 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
     fs_err = std::max(fs_err, err);
     ratio.push_back(e[qi] / m[qi]);
     full_ratio.push_back(ef[qi] / m[qi]);
-    if (ev[qi].empty() || full[qi] != ev[qi][0])
+    if (evf[qi][0] != ev[qi][0])
       std::printf("    %s query %zu: F(B) without the observer differs from the whole query's (%.17g, %.17g)\n", label.c_str(),
-                  qi, full[qi], ev[qi].empty() ? NAN : ev[qi][0]);
+                  qi, evf[qi][0], ev[qi][0]);
     std::printf("    %s query %zu: exact %.3g s, mc(512) %.3g s, exact/mc %.1f (F(B) alone %.3g s, /mc %.1f); float-split %.3g s "
                 "(exact/float-split %.1f), %zu failures, error %.2g\n", label.c_str(), qi, e[qi], m[qi], e[qi] / m[qi], ef[qi],
                 ef[qi] / m[qi], tf[qi], e[qi] / tf[qi], fs[qi].failures.size(), err);
