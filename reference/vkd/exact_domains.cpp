@@ -17,7 +17,6 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
-#include <stdexcept>
 
 #include "vkd/exact_engine.h"  // the engine: receivers, passes, arrangements (one file each)
 
