@@ -96,6 +96,11 @@ void add_ring(RingIntegral<T>& acc, const std::vector<Pt2<T>>& ring, const Pt2<T
   for (std::size_t e = 0; e < n; ++e) {
     const Pt2<T>& a = ring[e];
     const Pt2<T>& b = ring[(e + 1) % n];
+    // A fan triangle with o twice among its corners (the outer ring's two edges at o, o its first
+    // vertex) has no area: skipped before any arithmetic. Exact types and doubles would find det
+    // = 0 anyway; an enclosure (DDInterval) would not, since o - o has a nonzero radius there, and
+    // would integrate two empty simplices per ring, with their radii.
+    if (a == o || b == o) continue;
     T det = cross2(o, a, b);
     if (det == T(0)) continue;
     const std::array<T, 3> ua = to_u(a), ub = to_u(b);
