@@ -43,11 +43,10 @@ struct PieceFrame {
   ReducedNorm norm;          // |N|
   explicit PieceFrame(PlaneFrame<mpq_class> f)
       : frame(std::move(f)), alpha_dd(dd_interval(frame.alpha)), beta_dd(dd_interval(frame.beta)),
-        gamma_dd(dd_interval(frame.gamma)), norm(reduced_norm(frame.N.data())) {
-    const ScaledNorm<mpq_class> e = exact_area_element(frame);
-    inv_nk = e.coef;
-    kernel_coef = finish_piece(RingIntegral<mpq_class>{mpq_class(1), mpq_class(0)}, e).factor.coef;
-  }
+        gamma_dd(dd_interval(frame.gamma)), inv_nk(1 / abs(frame.N[frame.k])),
+        kernel_coef(inv_nk * kernel_constant<mpq_class>()), norm(reduced_norm(frame.N.data())) {}
+  // (inv_nk is exact_area_element's coefficient and kernel_coef finish_piece's factor for a
+  // kernel integral of 1, without their copies of N.)
 };
 
 /// The kernel box of a query: its centre x and inverse half-widths invh, exact and as intervals.

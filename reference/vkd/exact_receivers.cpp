@@ -3,6 +3,7 @@
 // rationals throughout; the intervals and doubles kept beside them are filters and hints (see
 // exact_engine.h for the engine's other steps).
 #include "vkd/exact_engine.h"
+#include "vkd/exact_frame.h"
 
 #include <algorithm>
 #include <cmath>
@@ -38,11 +39,11 @@ std::vector<Receiver> ExactReference::Impl::receivers(const Q3& lo, const Q3& hi
     if (!rs.empty() && !rs.back().plane) rs.pop_back();  // the last one was dropped (plane is set last, on the ones kept)
     Receiver& r = rs.emplace_back();
     r.t = t;
-    QTri tr = qtri(t);
-    PlaneFrame<Q> f;
-    if (!f.init(tr)) continue;  // degenerate triangle: zero area
-    const QRing tri_ring = f.ccw_ring(tr);
     const Triangle& td = scene.triangles[t];
+    PlaneFrame<Q> f;
+    if (!exact_frame(td, f)) continue;  // degenerate triangle: zero area
+    QTri tr = qtri(t);
+    const QRing tri_ring = f.ccw_ring(tr);
     // A triangle inside the closed box is its own clipped ring: the six half-planes keep every
     // vertex and cut nothing, and a non-degenerate triangle has no repeated or collinear vertex
     // in its frame (the projection along the largest |N_k| is a bijection of its plane).
@@ -91,6 +92,7 @@ std::vector<Receiver> ExactReference::Impl::receivers(const Q3& lo, const Q3& hi
     for (const auto& p : r.cover) r.cover_iv.push_back({ivu(p[0]), ivu(p[1])});
     for (const Q3& P : r.cover3) r.cover3_iv.push_back({ivu(P[0]), ivu(P[1]), ivu(P[2])});
     for (int m = 0; m < 3; ++m) r.cover_centroid_iv[m] = ivu(r.cover_centroid[m]);
+    r.base.reserve(2);
     r.base.emplace_back(f.N, f.A);
     r.base.emplace_back(Q3{-f.N[0], -f.N[1], -f.N[2]}, f.A);
     g.triangle = t;

@@ -11,7 +11,15 @@ namespace {
 
 // Removes square factors p^2 of small primes from n (n > 0), multiplying them into s.
 void reduce_radicand(mpz_class& n, mpz_class& s) {
-  static const std::vector<unsigned long> primes = [] {
+  // The primes below 200 in groups whose products fit an unsigned long: one remainder of n per
+  // group tells which of its primes divide n at all (most do not), and only those are tried.
+  // Dividing n by p^2 does not change whether another prime divides it, so the group's remainder
+  // stays valid; the primes are tried in increasing order as one by one before: the same n, s.
+  struct Group {
+    unsigned long product = 1;
+    std::vector<unsigned long> primes;
+  };
+  static const std::vector<Group> groups = [] {
     std::vector<unsigned long> p;
     for (unsigned long c = 2; c < 200; ++c) {
       bool prime = true;
@@ -19,7 +27,13 @@ void reduce_radicand(mpz_class& n, mpz_class& s) {
         if (c % d == 0) prime = false;
       if (prime) p.push_back(c);
     }
-    return p;
+    std::vector<Group> g(1);
+    for (unsigned long q : p) {
+      if (g.back().product > ~0UL / q) g.emplace_back();
+      g.back().product *= q;
+      g.back().primes.push_back(q);
+    }
+    return g;
   }();
   // Powers of 4 are common (inputs are binary fractions): strip them first.
   mp_bitcnt_t z = mpz_scan1(n.get_mpz_t(), 0);
@@ -28,11 +42,15 @@ void reduce_radicand(mpz_class& n, mpz_class& s) {
     n >>= even;
     s <<= even / 2;
   }
-  for (unsigned long p : primes) {
-    unsigned long p2 = p * p;
-    while (mpz_divisible_ui_p(n.get_mpz_t(), p2)) {
-      mpz_divexact_ui(n.get_mpz_t(), n.get_mpz_t(), p2);
-      s *= p;
+  for (const Group& g : groups) {
+    const unsigned long rem = mpz_fdiv_ui(n.get_mpz_t(), g.product);
+    for (unsigned long p : g.primes) {
+      if (rem % p != 0) continue;  // p does not divide n, so neither does p^2
+      const unsigned long p2 = p * p;
+      while (mpz_divisible_ui_p(n.get_mpz_t(), p2)) {
+        mpz_divexact_ui(n.get_mpz_t(), n.get_mpz_t(), p2);
+        s *= p;
+      }
     }
   }
   mpz_class r;

@@ -19,6 +19,30 @@ TEST_CASE("SqrtSum reduces radicands and combines like terms exactly", "[exact_n
   REQUIRE(c == d);
 }
 
+TEST_CASE("SqrtSum takes out the square factors of every prime below 200", "[exact_number]") {
+  // sqrt(k^2 m) = k sqrt(m) with k a product of prime powers below 200 (every group of the
+  // reduction, both ends of each) and m square-free (some of those primes once, and primes above
+  // 200, which stay): both ways written must give the same terms.
+  const unsigned long small[] = {2, 3, 5, 7, 43, 47, 53, 97, 101, 139, 149, 151, 193, 197, 199};
+  const unsigned long big[] = {211, 223, 1000003};
+  std::srand(7);
+  for (int trial = 0; trial < 200; ++trial) {
+    mpz_class k = 1, m = 1;
+    for (unsigned long p : small) {
+      const int e = std::rand() % 4;  // p^e in k (so p^2e under the root)
+      for (int i = 0; i < e; ++i) k *= p;
+      if (std::rand() % 3 == 0) m *= p;
+    }
+    for (unsigned long q : big)
+      if (std::rand() % 2) m *= q;
+    CAPTURE(k.get_str(), m.get_str());
+    SqrtSum a, b;
+    a.add(mpq_class(1), mpq_class(k * k * m));
+    b.add(mpq_class(k), mpq_class(m));
+    REQUIRE(a == b);
+  }
+}
+
 TEST_CASE("SqrtSum rounding is correct against independent values", "[exact_number]") {
   SqrtSum s;
   s.add(mpq_class(1), mpq_class(2));
