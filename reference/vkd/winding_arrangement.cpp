@@ -57,6 +57,37 @@ QP2 crossing_value(const QP2& a0, const QP2& a1, const QP2& b0, const QP2& b1) {
   return out;
 }
 
+// Exact signs of the predicates on rational points without reducing a fraction: a point is
+// (X, Y, W) = (x_n y_d, y_n x_d, x_d y_d) (or (x_n, y_n, d) with one denominator d), W > 0, so the
+// sign of an expression is that of its homogeneous form times positive powers of the W's.
+struct Homogeneous {
+  mpz_class X, Y, W;
+  explicit Homogeneous(const QP2& p) {
+    const mpz_class &xn = p[0].get_num(), &xd = p[0].get_den(), &yn = p[1].get_num(), &yd = p[1].get_den();
+    if (xd == yd) {
+      X = xn, Y = yn, W = xd;
+    } else {
+      X = xn * yd, Y = yn * xd, W = xd * yd;
+    }
+  }
+};
+
+// sign((b - a) x (c - a)): det[a; b; c] of the homogeneous rows is that times W_a W_b W_c.
+int orientation_sign(const QP2& pa, const QP2& pb, const QP2& pc) {
+  const Homogeneous a(pa), b(pb), c(pc);
+  const mpz_class d = a.X * (b.Y * c.W - b.W * c.Y) - a.Y * (b.X * c.W - b.W * c.X) + a.W * (b.X * c.Y - b.Y * c.X);
+  return sgn(d);
+}
+
+// sign((p1 - p0)_y (q1 - q0)_x - (q1 - q0)_y (p1 - p0)_x): each difference is (X1 W0 - X0 W1) /
+// (W0 W1) with a positive denominator, common to both coordinates of one segment.
+int slope_sign(const QP2& p0_, const QP2& p1_, const QP2& q0_, const QP2& q1_) {
+  const Homogeneous p0(p0_), p1(p1_), q0(q0_), q1(q1_);
+  const mpz_class pdx = p1.X * p0.W - p0.X * p1.W, pdy = p1.Y * p0.W - p0.Y * p1.W;
+  const mpz_class qdx = q1.X * q0.W - q0.X * q1.W, qdy = q1.Y * q0.W - q0.Y * q1.W;
+  return sgn(mpz_class(pdy * qdx - qdy * pdx));
+}
+
 }  // namespace
 
 void trim_to_rectangle(WCurve& c, const std::array<double, 4>& r) {
@@ -200,7 +231,7 @@ CGAL::Orientation WindingContext::orientation(const Point& p, const Point& q, co
   if (p.id == q.id || q.id == r.id || p.id == r.id) return CGAL::COLLINEAR;
   if (const auto s = certain_sign((q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x))) return CGAL::Orientation(*s);
   const QP2 &a = exact_here(p.id), &b = exact_here(q.id), &c = exact_here(r.id);
-  return CGAL::Orientation(sgn((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])));
+  return CGAL::Orientation(orientation_sign(a, b, c));
 }
 
 CGAL::Orientation WindingContext::side(int s, const Point& p) {
@@ -240,7 +271,7 @@ CGAL::Comparison_result WindingContext::compare_slope(int s, int t) {
   // dy_a / dx_a against dy_b / dx_b, both dx > 0 (left to right, not vertical).
   if (const auto g = certain_sign((a1.y - a0.y) * (b1.x - b0.x) - (b1.y - b0.y) * (a1.x - a0.x))) return sign_of(*g);
   const QP2 &p0 = exact_here(a[0]), &p1 = exact_here(a[1]), &q0 = exact_here(b[0]), &q1 = exact_here(b[1]);
-  return sign_of(sgn((p1[1] - p0[1]) * (q1[0] - q0[0]) - (q1[1] - q0[1]) * (p1[0] - p0[0])));
+  return sign_of(slope_sign(p0, p1, q0, q1));
 }
 
 WindingContext::Point WindingContext::crossing(int s, int t, const std::array<double, 4>& box) {
