@@ -6,6 +6,7 @@
 #pragma once
 #include <array>
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
 namespace vkd {
@@ -118,25 +119,29 @@ std::vector<Pt2<T>> clip_halfplane(const std::vector<Pt2<T>>& poly, const std::a
   std::vector<Pt2<T>> out;
   const std::size_t n = poly.size();
   if (n == 0) return out;
-  std::vector<T> f(n);
+  // The values of f at the vertices: for plain floating-point types (trivially destructible) on
+  // the stack when the polygon is small (the usual case), else in a vector.
+  constexpr std::size_t kStack = std::is_trivially_destructible_v<T> ? 12 : 0;
+  std::array<T, kStack> fs{};
+  std::vector<T> fh(n > kStack ? n : 0);
+  T* f = n > kStack ? fh.data() : fs.data();
   for (std::size_t i = 0; i < n; ++i) f[i] = c[0] * poly[i][0] + c[1] * poly[i][1] + c[2];
+  out.reserve(n + 1);
+  // Consecutive duplicates are dropped as they come (a vertex on the clip line is emitted once by
+  // construction, but an input with repeated vertices keeps them), and the closing ones at the end.
+  auto emit = [&](Pt2<T>&& p) {
+    if (out.empty() || out.back() != p) out.push_back(std::move(p));
+  };
   for (std::size_t i = 0; i < n; ++i) {
     std::size_t j = (i + 1) % n;
-    const bool in_i = f[i] >= T(0), in_j = f[j] >= T(0);
-    if (in_i) out.push_back(poly[i]);
+    if (f[i] >= T(0)) emit(Pt2<T>(poly[i]));
     if ((f[i] > T(0) && f[j] < T(0)) || (f[i] < T(0) && f[j] > T(0))) {
       T t = f[i] / (f[i] - f[j]);
-      out.push_back({poly[i][0] + t * (poly[j][0] - poly[i][0]), poly[i][1] + t * (poly[j][1] - poly[i][1])});
+      emit({poly[i][0] + t * (poly[j][0] - poly[i][0]), poly[i][1] + t * (poly[j][1] - poly[i][1])});
     }
-    (void)in_j;
   }
-  // Remove consecutive duplicates (a vertex on the clip line is emitted once by construction, but
-  // an input with repeated vertices keeps them).
-  std::vector<Pt2<T>> clean;
-  for (const auto& p : out)
-    if (clean.empty() || clean.back() != p) clean.push_back(p);
-  while (clean.size() > 1 && clean.front() == clean.back()) clean.pop_back();
-  return clean;
+  while (out.size() > 1 && out.front() == out.back()) out.pop_back();
+  return out;
 }
 
 }  // namespace vkd
