@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <utility>
 
@@ -50,10 +51,11 @@ struct Line {
   IV a, b, c;
   std::array<int, 3> keys{-1, -1, -1};  // scene points the line passes through
   int line_key = -1;                     // lines with one key are one line (see Impl::line_key)
-  std::array<Vec3, 3> plane;             // the plane's three points (its exact coefficients come from them)
+  std::array<Vec3, 3> plane{};           // the plane's three points (its exact coefficients come from them)
   int sign = 1;
-  mutable bool exact_known = false;
-  mutable Q qa, qb, qc;
+  // The exact coefficients (a, b, c), once known: behind a pointer, so that a line whose signs
+  // the intervals decide never initializes a rational, and moving a line moves no rational.
+  mutable std::unique_ptr<std::array<Q, 3>> q;
 };
 
 }  // namespace
@@ -137,18 +139,17 @@ struct CoverCheck::Impl {
     L.sign = sign;
     return L;
   }
-  const Line& exact(int id) const {
+  const std::array<Q, 3>& exact(int id) const {
     const Line& L = lines[std::size_t(id)];
-    if (!L.exact_known) {
+    if (!L.q) {
       const Q3 p = q3(L.plane[0]);
       const Q3 n = cross3(sub3(q3(L.plane[1]), p), sub3(q3(L.plane[2]), p));
       const Q d = -dot3(n, p), s(L.sign);
-      L.qa = s * (n[std::size_t(f.i)] + n[std::size_t(f.k)] * f.alpha);
-      L.qb = s * (n[std::size_t(f.j)] + n[std::size_t(f.k)] * f.beta);
-      L.qc = s * (n[std::size_t(f.k)] * f.gamma + d);
-      L.exact_known = true;
+      L.q = std::make_unique<std::array<Q, 3>>(std::array<Q, 3>{Q(s * (n[std::size_t(f.i)] + n[std::size_t(f.k)] * f.alpha)),
+                                                               Q(s * (n[std::size_t(f.j)] + n[std::size_t(f.k)] * f.beta)),
+                                                               Q(s * (n[std::size_t(f.k)] * f.gamma + d))});
     }
-    return L;
+    return *L.q;
   }
 
   static bool has(const Line& L, int key) { return key >= 0 && (L.keys[0] == key || L.keys[1] == key || L.keys[2] == key); }
@@ -166,10 +167,10 @@ struct CoverCheck::Impl {
     const IV det = H.a * (A.b * B.c - A.c * B.b) - H.b * (A.a * B.c - A.c * B.a) + H.c * D;
     const int sd = sign_of(D), s3 = sign_of(det);
     if (sd != 2 && sd != 0 && s3 != 2) return sd * s3;
-    const Line &EA = exact(a), &EB = exact(b), &EH = exact(h);
-    const Q De = EA.qa * EB.qb - EA.qb * EB.qa;
+    const std::array<Q, 3> &EA = exact(a), &EB = exact(b), &EH = exact(h);
+    const Q De = EA[0] * EB[1] - EA[1] * EB[0];
     if (sgn(De) == 0) throw std::logic_error("cover_check: two consecutive lines of a piece are parallel");
-    const Q d3 = EH.qa * (EA.qb * EB.qc - EA.qc * EB.qb) - EH.qb * (EA.qa * EB.qc - EA.qc * EB.qa) + EH.qc * De;
+    const Q d3 = EH[0] * (EA[1] * EB[2] - EA[2] * EB[1]) - EH[1] * (EA[0] * EB[2] - EA[2] * EB[0]) + EH[2] * De;
     return sgn(d3) * sgn(De);
   }
 
@@ -177,7 +178,9 @@ struct CoverCheck::Impl {
   // each left empty when it has no area.
   void clip(const std::vector<int>& P, int h, std::vector<int>& in, std::vector<int>& out) const {
     const std::size_t n = P.size();
-    std::vector<int> s(n);
+    std::array<int, 16> s_small;  // the vertices' signs: on the stack for small pieces
+    std::vector<int> s_big(n > s_small.size() ? n : 0);
+    int* s = n > s_small.size() ? s_big.data() : s_small.data();
     bool pos = false, neg = false;
     for (std::size_t e = 0; e < n; ++e) {  // vertex e: lines e - 1 and e
       s[e] = sign_at(P[(e + n - 1) % n], P[e], h);
@@ -214,15 +217,14 @@ CoverCheck::CoverCheck(const PlaneFrame<Q>& frame, const std::vector<Pt2<Q>>& ri
                        const Vec3& v)
     : impl_(std::make_unique<Impl>(frame, v)) {
   const std::size_t n = ring.size();
+  impl_->lines.reserve(n + 4 * 8);  // the ring's lines, then four per occluder
   std::vector<int> piece;
   for (std::size_t e = 0; e < n; ++e) {
     const Pt2<Q> &p = ring[e], &q = ring[(e + 1) % n];
     Line L;  // the interior, on the left of p -> q (counter-clockwise), is positive
-    L.qa = p[1] - q[1];
-    L.qb = q[0] - p[0];
-    L.qc = -(L.qa * p[0] + L.qb * p[1]);
-    L.exact_known = true;
-    L.a = iv(L.qa), L.b = iv(L.qb), L.c = iv(L.qc);
+    const Q la = p[1] - q[1], lb = q[0] - p[0];
+    L.q = std::make_unique<std::array<Q, 3>>(std::array<Q, 3>{la, lb, Q(-(la * p[0] + lb * p[1]))});
+    L.a = iv((*L.q)[0]), L.b = iv((*L.q)[1]), L.c = iv((*L.q)[2]);
     if (ring_points.size() == n) {
       L.keys = {impl_->point_key(ring_points[e]), impl_->point_key(ring_points[(e + 1) % n]), -1};
       L.line_key = impl_->on_plane_line(ring_points[e], ring_points[(e + 1) % n]);
