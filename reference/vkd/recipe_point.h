@@ -7,6 +7,7 @@
 #include <CGAL/Lazy_exact_nt.h>
 #include <gmpxx.h>
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -22,20 +23,28 @@ using IVU = CGAL::Interval_nt<false>;
 
 /// The exact value of a point, computed once by `compute` (an exact rational formula on exact
 /// inputs, in any rounding mode) when the first coordinate asks for it; thread-safe like CGAL's
-/// own lazy numbers (one evaluation, under std::call_once).
+/// own lazy numbers (one evaluation), by double-checked locking rather than std::call_once, whose
+/// glibc implementation makes a futex system call at the end of every first call (2,357 of the
+/// 14,122 futex calls of the bench's three Sponza centroid queries; CGAL's own lazy numbers make
+/// the others).
 class PointRecipe {
  public:
   explicit PointRecipe(std::function<QP2()> compute) : compute_(std::move(compute)) {}
   const QP2& value() {
-    std::call_once(once_, [this] {
-      value_ = compute_();
-      compute_ = nullptr;  // its captures (the inputs) are no longer needed
-    });
+    if (!done_.load(std::memory_order_acquire)) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!done_.load(std::memory_order_relaxed)) {
+        value_ = compute_();
+        compute_ = nullptr;  // its captures (the inputs) are no longer needed
+        done_.store(true, std::memory_order_release);
+      }
+    }
     return value_;
   }
 
  private:
-  std::once_flag once_;
+  std::atomic<bool> done_{false};
+  std::mutex mutex_;
   std::function<QP2()> compute_;
   QP2 value_;
 };
