@@ -115,8 +115,10 @@ struct ExactReference::Impl {
   // plane of it excludes the box) certainly misses the pass's pyramid too and casts nothing there;
   // each pass then keeps those whose boxes may meet its own pyramid (box_may_meet, the traversal's
   // test), in place of its own traversal of the scene's tree.
+  // `from`: a pool that holds every triangle whose box may meet conv(vd, B) (the candidates of a
+  // larger block, B inside its box): filtered by the same test instead of traversing the tree.
   std::vector<std::size_t> block_candidates(const std::vector<Receiver>& rs, std::size_t b, std::size_t e,
-                                            const Vec3& vd) const;
+                                            const Vec3& vd, const std::vector<std::size_t>* from = nullptr) const;
 
   // The side planes of the pyramid conv(v, P) over a convex polygon P of the receiver plane (its
   // 3-D points, their intervals, its centroid c and c's intervals): one plane through v per edge,

@@ -35,7 +35,8 @@ std::optional<bool> ExactReference::Impl::hidden_by(const Receiver& r, const Vec
 }
 
 std::vector<std::size_t> ExactReference::Impl::block_candidates(const std::vector<Receiver>& rs, std::size_t b,
-                                                                std::size_t e, const Vec3& vd) const {
+                                                                std::size_t e, const Vec3& vd,
+                                                                const std::vector<std::size_t>* from) const {
   double lo[3], hi[3];
   for (int m = 0; m < 3; ++m) lo[m] = HUGE_VAL, hi[m] = -HUGE_VAL;
   for (std::size_t i = b; i < e; ++i)
@@ -72,11 +73,14 @@ std::vector<std::size_t> ExactReference::Impl::block_candidates(const std::vecto
   std::vector<const Halfspace*> planes;
   for (const Halfspace& h : hs) planes.push_back(&h);
   std::vector<std::size_t> out;
-  PolytopeTraversal<Primitive, TriIt> trav{
-      planes,
-      CGAL::Bbox_3(std::min(lo[0], vd[0]), std::min(lo[1], vd[1]), std::min(lo[2], vd[2]), std::max(hi[0], vd[0]),
-                   std::max(hi[1], vd[1]), std::max(hi[2], vd[2])),
-      tris.begin(), out};
+  const CGAL::Bbox_3 region(std::min(lo[0], vd[0]), std::min(lo[1], vd[1]), std::min(lo[2], vd[2]), std::max(hi[0], vd[0]),
+                            std::max(hi[1], vd[1]), std::max(hi[2], vd[2]));
+  if (from) {  // the traversal's own test on each triangle of the larger pool, in its order (sorted)
+    for (std::size_t t : *from)
+      if (box_may_meet(planes, region, tris[t].bbox())) out.push_back(t);
+    return out;
+  }
+  PolytopeTraversal<Primitive, TriIt> trav{planes, region, tris.begin(), out};
   tree.traversal(PolytopeQuery{}, trav);
   std::sort(out.begin(), out.end());
   return out;
