@@ -386,7 +386,7 @@ ShadowSet ExactReference::Impl::shadows(const Receiver& r, const Vec3& vd, const
     }
     // The intervals do not show the ends at different levels: the rational at once.
     const QP2 e = plane_q->meet(a, b);
-    return EP2(EFT(e[0]), EFT(e[1]));
+    return known_point(e);
   };
 
   for (const Live& c : live) {
@@ -409,7 +409,7 @@ ShadowSet ExactReference::Impl::shadows(const Receiver& r, const Vec3& vd, const
         if (it == vertex_id.end()) {
           int id = -1;  // behind: never projected (cut away below)
           if (os[k] == CGAL::COPLANAR)  // on the plane: its own projection, for every viewpoint
-            id = out.point(EP2(EFT(od[k][fi]), EFT(od[k][fj])), ShadowSet::Key{od[k], od[k]});
+            id = out.point(known_point(od[k][fi], od[k][fj]), ShadowSet::Key{od[k], od[k]});
           else if (os[k] == vside)
             // Central projection from v: p = v + (q - v) s(v) / (s(v) - s(q)), s(q) < s(v): the
             // point of the line (v, q) in the plane.

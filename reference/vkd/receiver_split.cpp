@@ -93,8 +93,8 @@ std::optional<WindingSeed> ExactReference::Impl::fence(const Receiver& r, const 
     w += *ws;
   }
   if (within) {  // the rectangle's sides as fence curves (exact doubles)
-    const std::array<EP2, 4> corner{EP2(EFT(b[0]), EFT(b[2])), EP2(EFT(b[1]), EFT(b[2])), EP2(EFT(b[1]), EFT(b[3])),
-                                    EP2(EFT(b[0]), EFT(b[3]))};
+    const std::array<EP2, 4> corner{known_point(b[0], b[2]), known_point(b[1], b[2]), known_point(b[1], b[3]),
+                                    known_point(b[0], b[3])};
     for (std::size_t k = 0; k < 4; ++k) curves.push_back({corner[k], corner[(k + 1) % 4], Winding{0, 0, 1}, std::nullopt});
   }
   // The shadow curves trimmed to the box widened once more (their ends then stay clear of the

@@ -1,5 +1,6 @@
-// recipe_point.h: an Epeck point whose exact value comes from vkd's own formula (a "recipe")
-// instead of a tree of CGAL lazy constructions. Internal to the exact reference (CGAL types).
+// recipe_point.h: Epeck points of one lazy representation each: one whose exact value comes from
+// vkd's own formula (a "recipe") instead of a tree of CGAL lazy constructions, and one whose exact
+// value is known. Internal to the exact reference (CGAL types).
 #pragma once
 #include "vkd/cgal_kernel.h"  // first: it picks CGAL's exact number type
 
@@ -50,6 +51,14 @@ inline QP2 exact_of(const EP2& p) {
   const auto& e = CGAL::exact(p);
   return QP2{mpq_class(e.x()), mpq_class(e.y())};
 }
+
+/// A point whose exact value is known: one lazy representation holding it (and its intervals, as
+/// CGAL converts it), rather than a point built from two lazy coordinates, whose first exact
+/// evaluation would cost three call_once (three futex system calls) for what is known already.
+inline EP2 known_point(const QP2& p) {
+  return EP2(EP2::Rep(cgal::ExactKernel::Exact_kernel::Point_2(p[0], p[1])));
+}
+inline EP2 known_point(double x, double y) { return known_point(QP2{mpq_class(x), mpq_class(y)}); }
 
 /// The point whose coordinates lie in the intervals x and y (each must hold the exact value)
 /// and whose exact value `compute` gives, when some predicate or integration asks for it.

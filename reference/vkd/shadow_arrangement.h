@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "vkd/exact_rational.h"
+#include "vkd/recipe_point.h"       // known_point
 #include "vkd/winding_arrangement.h"  // the arrangement of the surviving edges
 
 namespace vkd::exact_detail {
@@ -37,7 +38,7 @@ struct ShadowSet {
   int exact_point(const QP2& p) {
     auto it = by_value.find(p);
     if (it != by_value.end()) return it->second;
-    const int id = point(EP2(EFT(p[0]), EFT(p[1])));
+    const int id = point(known_point(p));
     by_value.emplace(p, id);
     return id;
   }
@@ -107,7 +108,7 @@ struct ShadowSet {
   }
 };
 
-inline EP2 ep2(const QP2& p) { return EP2(EFT(p[0]), EFT(p[1])); }
+inline EP2 ep2(const QP2& p) { return known_point(p); }
 
 // The visible region of a receiver as one arrangement left it, for the next viewpoint (an
 // ancestor: V(y, x, a) is what a's shadows leave of it): the boundary edges of its visible faces,

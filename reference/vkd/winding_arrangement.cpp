@@ -192,7 +192,7 @@ const EP2& WindingContext::object(int id) {
   std::optional<EP2>& o = objects_[std::size_t(id)];
   if (o) return *o;
   if (const std::optional<QP2>& e = exact_[std::size_t(id)]) {
-    o = EP2(cgal::ExactKernel::FT((*e)[0]), cgal::ExactKernel::FT((*e)[1]));
+    o = known_point(*e);
     return *o;
   }
   // A crossing not yet evaluated: its interval now, its rational (crossing_value, from the exact
