@@ -1,9 +1,8 @@
-// Tests of the exact plane frame from doubles (reference/vkd/exact_frame.h: integers on a per-thread
-// scratch) against
-// PlaneFrame<mpq_class>::init on the vertices' rationals (the definition, in plain rational
-// arithmetic): every field equal, on random triangles over a wide range of magnitudes, with zero
-// coordinates, shared and repeated vertices, collinear and axis-aligned triangles, and ties
-// between the largest normal components.
+// Tests of the exact plane frame from doubles (reference/vkd/exact_frame.h, integers on a
+// per-thread scratch) against PlaneFrame<mpq_class>::init on the vertices' rationals (the
+// definition, in plain rational arithmetic): every field equal, on random triangles over a wide
+// range of magnitudes, with zero coordinates, shared and repeated vertices, collinear and
+// axis-aligned triangles, and ties between the largest normal components.
 #include <catch2/catch.hpp>
 
 #include <cmath>
