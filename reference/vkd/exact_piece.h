@@ -82,7 +82,7 @@ inline RingIntegral<mpq_class> exact_ring_integral(const PlaneFrame<mpq_class>& 
     std::array<Q, 3> P = f.lift(p);
     return std::array<Q, 3>{(P[0] - x[0]) * invh[0], (P[1] - x[1]) * invh[1], (P[2] - x[2]) * invh[2]};
   };
-  const Pt2<Q> o = rings[0][0];
+  const Pt2<Q>& o = rings[0][0];  // a reference: add_ring skips the fan triangles at o itself
   for (const auto& r : rings) add_ring(ri, r, o, to_u);
   return ri;
 }

@@ -86,7 +86,8 @@ struct RingIntegral {
   T area{0};
 };
 
-/// Adds the signed integral over a closed ring (counter-clockwise positive) by a fan from `o`.
+/// Adds the signed integral over a closed ring (counter-clockwise positive) by a fan from `o` (a
+/// reference to the ring's first vertex when the fan starts there: see the skip below).
 /// `to_u(p)` maps a projection point to its kernel coordinates u (3 values, affine in p).
 /// Summing the rings of a polygon with holes (outer ccw, holes cw) gives the polygon's integral.
 template <class T, class ToU>
@@ -97,11 +98,13 @@ void add_ring(RingIntegral<T>& acc, const std::vector<Pt2<T>>& ring, const Pt2<T
   for (std::size_t e = 0; e < n; ++e) {
     const Pt2<T>& a = ring[e];
     const Pt2<T>& b = ring[(e + 1) % n];
-    // A fan triangle with o twice among its corners (the outer ring's two edges at o, o its first
-    // vertex) has no area: skipped before any arithmetic. Exact types and doubles would find det
-    // = 0 anyway; an enclosure (DDInterval) would not, since o - o has a nonzero radius there, and
-    // would integrate two empty simplices per ring, with their radii.
-    if (a == o || b == o) continue;
+    // A fan triangle with o itself (the very object: `o` is the ring's first vertex) as one more
+    // corner, the outer ring's two edges at o, has no area: skipped before any arithmetic. Exact
+    // types and doubles would find det = 0 anyway; an enclosure (DDInterval) would not, since o - o
+    // has a nonzero radius there, and would integrate two empty simplices per ring, with their
+    // radii. By identity, not by value: two different points may have equal enclosures, and the
+    // thin simplex between them still counts.
+    if (&a == &o || &b == &o) continue;
     T det = cross2(o, a, b);
     if (det == T(0)) continue;
     const std::array<T, 3> ua = to_u(a), ub = to_u(b);
