@@ -25,14 +25,16 @@ inline bool exact_frame(const Triangle& t, PlaneFrame<mpq_class>& f) {
     mpz_class p[3][3], d1[3], d2[3], n[3], dot;
   };
   thread_local Scratch s;
-  long E = 0;
+  long E = 0;  // the smallest exponent of a last place among the nonzero coordinates (0 if none)
   bool any = false;
   for (const Vec3& v : t)
     for (double c : v)
       if (c != 0) {
         int x;
         std::frexp(c, &x);
-        E = any ? std::min(E, long(x) - 53) : long(x) - 53, any = true;
+        const long ulp = long(x) - 53;
+        E = any ? std::min(E, ulp) : ulp;
+        any = true;
       }
   for (int v = 0; v < 3; ++v)
     for (int m = 0; m < 3; ++m) {

@@ -132,15 +132,14 @@ std::vector<Pt2<T>> clip_halfplane(const std::vector<Pt2<T>>& poly, const std::a
   out.reserve(n + 1);
   // Consecutive duplicates are dropped as they come (a vertex on the clip line is emitted once by
   // construction, but an input with repeated vertices keeps them), and the closing ones at the end.
-  auto emit = [&](Pt2<T>&& p) {
-    if (out.empty() || out.back() != p) out.push_back(std::move(p));
-  };
+  auto fresh = [&](const Pt2<T>& p) { return out.empty() || out.back() != p; };
   for (std::size_t i = 0; i < n; ++i) {
     std::size_t j = (i + 1) % n;
-    if (f[i] >= T(0)) emit(Pt2<T>(poly[i]));
+    if (f[i] >= T(0) && fresh(poly[i])) out.push_back(poly[i]);
     if ((f[i] > T(0) && f[j] < T(0)) || (f[i] < T(0) && f[j] > T(0))) {
       T t = f[i] / (f[i] - f[j]);
-      emit({poly[i][0] + t * (poly[j][0] - poly[i][0]), poly[i][1] + t * (poly[j][1] - poly[i][1])});
+      Pt2<T> q{poly[i][0] + t * (poly[j][0] - poly[i][0]), poly[i][1] + t * (poly[j][1] - poly[i][1])};
+      if (fresh(q)) out.push_back(std::move(q));
     }
   }
   while (out.size() > 1 && out.front() == out.back()) out.pop_back();
