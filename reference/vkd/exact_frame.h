@@ -58,15 +58,15 @@ inline bool exact_frame(const Triangle& t, PlaneFrame<mpq_class>& f) {
     mpz_mul(s.n[m].get_mpz_t(), s.d1[a].get_mpz_t(), s.d2[b].get_mpz_t());
     mpz_submul(s.n[m].get_mpz_t(), s.d1[b].get_mpz_t(), s.d2[a].get_mpz_t());
   }
-  // N = n 2^2E (the powers of two cancelled by mpq's exponent functions, which keep it canonical)
-  auto scaled = [](mpq_class& q, const mpz_class& z, long e) {
-    mpq_set_z(q.get_mpq_t(), z.get_mpz_t());
+  // q 2^e, canonical (mpq's exponent functions cancel the powers of two).
+  auto times_pow2 = [](mpq_class& q, long e) {
     if (e > 0) mpq_mul_2exp(q.get_mpq_t(), q.get_mpq_t(), mp_bitcnt_t(e));
     if (e < 0) mpq_div_2exp(q.get_mpq_t(), q.get_mpq_t(), mp_bitcnt_t(-e));
   };
   for (int m = 0; m < 3; ++m) {
     mpq_set_d(f.A[m].get_mpq_t(), t[0][std::size_t(m)]);
-    scaled(f.N[m], s.n[m], 2 * E);
+    mpq_set_z(f.N[m].get_mpq_t(), s.n[m].get_mpz_t());  // N = n 2^2E
+    times_pow2(f.N[m], 2 * E);
   }
   f.k = 0;  // the first largest |N_m|, as init (the common factor 2^2E changes no comparison)
   for (int m = 1; m < 3; ++m)
@@ -74,14 +74,13 @@ inline bool exact_frame(const Triangle& t, PlaneFrame<mpq_class>& f) {
   if (s.n[f.k] == 0) return false;
   f.i = (f.k + 1) % 3;
   f.j = (f.k + 2) % 3;
-  auto quotient_of = [](mpq_class& q, const mpz_class& num, const mpz_class& den, bool negate, long e) {
+  auto quotient_of = [&](mpq_class& q, const mpz_class& num, const mpz_class& den, bool negate, long e) {
     mpz_class& qn = q.get_num();
     if (negate) mpz_neg(qn.get_mpz_t(), num.get_mpz_t());
     else qn = num;
     q.get_den() = den;
     q.canonicalize();  // sign and gcd
-    if (e > 0) mpq_mul_2exp(q.get_mpq_t(), q.get_mpq_t(), mp_bitcnt_t(e));
-    if (e < 0) mpq_div_2exp(q.get_mpq_t(), q.get_mpq_t(), mp_bitcnt_t(-e));
+    times_pow2(q, e);
   };
   quotient_of(f.alpha, s.n[f.i], s.n[f.k], true, 0);  // -N_i / N_k: the scales cancel
   quotient_of(f.beta, s.n[f.j], s.n[f.k], true, 0);

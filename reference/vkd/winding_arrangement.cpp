@@ -37,28 +37,9 @@ std::optional<int> certain_sign(const IVU& a) {
   return std::nullopt;
 }
 
-// The crossing of the lines a0 a1 and b0 b1 (not parallel), exactly: in homogeneous integer
-// coordinates (a point (X, Y, W) is (X / W, Y / W); the line through two points and the point of
-// two lines are cross products), then one gcd per coordinate.
-QP2 crossing_value(const QP2& a0, const QP2& a1, const QP2& b0, const QP2& b1) {
-  using H = std::array<mpz_class, 3>;
-  auto homogeneous = [](const QP2& p) -> H {
-    const mpz_class &xn = p[0].get_num(), &xd = p[0].get_den(), &yn = p[1].get_num(), &yd = p[1].get_den();
-    if (xd == yd) return {xn, yn, xd};
-    return {xn * yd, yn * xd, xd * yd};
-  };
-  auto cross = [](const H& p, const H& q) -> H {
-    return {p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]};
-  };
-  const H c = cross(cross(homogeneous(a0), homogeneous(a1)), cross(homogeneous(b0), homogeneous(b1)));
-  QP2 out{mpq_class(c[0], c[2]), mpq_class(c[1], c[2])};
-  out[0].canonicalize();
-  out[1].canonicalize();
-  return out;
-}
-
-// Exact signs of the predicates on rational points without reducing a fraction: a point is
-// (X, Y, W) = (x_n y_d, y_n x_d, x_d y_d) (or (x_n, y_n, d) with one denominator d), W > 0, so the
+// A rational point in homogeneous integer coordinates: (X, Y, W) = (x_n y_d, y_n x_d, x_d y_d)
+// (or (x_n, y_n, d) with one denominator d), the point (X / W, Y / W), W > 0. The crossing below
+// is computed on them, and the predicates' exact signs after it without reducing a fraction: the
 // sign of an expression is that of its homogeneous form times positive powers of the W's.
 struct Homogeneous {
   mpz_class X, Y, W;
@@ -71,6 +52,25 @@ struct Homogeneous {
     }
   }
 };
+
+// The crossing of the lines a0 a1 and b0 b1 (not parallel), exactly: in homogeneous integer
+// coordinates (the line through two points and the point of two lines are cross products), then
+// one gcd per coordinate.
+QP2 crossing_value(const QP2& a0, const QP2& a1, const QP2& b0, const QP2& b1) {
+  using H = std::array<mpz_class, 3>;
+  auto homogeneous = [](const QP2& p) -> H {
+    Homogeneous h(p);
+    return {std::move(h.X), std::move(h.Y), std::move(h.W)};
+  };
+  auto cross = [](const H& p, const H& q) -> H {
+    return {p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]};
+  };
+  const H c = cross(cross(homogeneous(a0), homogeneous(a1)), cross(homogeneous(b0), homogeneous(b1)));
+  QP2 out{mpq_class(c[0], c[2]), mpq_class(c[1], c[2])};
+  out[0].canonicalize();
+  out[1].canonicalize();
+  return out;
+}
 
 // sign((b - a) x (c - a)): det[a; b; c] of the homogeneous rows is that times W_a W_b W_c.
 int orientation_sign(const QP2& pa, const QP2& pb, const QP2& pc) {
