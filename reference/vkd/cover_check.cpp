@@ -53,6 +53,9 @@ struct Line {
   int line_key = -1;                     // lines with one key are one line (see Impl::line_key)
   std::array<Vec3, 3> plane{};           // the plane's three points (its exact coefficients come from them)
   int sign = 1;
+  // A ring edge p -> q instead (its coefficients from those two rational points; the ring
+  // outlives the check).
+  const Pt2<Q>* ring_edge[2] = {nullptr, nullptr};
   // The exact coefficients (a, b, c), once known: behind a pointer, so that a line whose signs
   // the intervals decide never initializes a rational, and moving a line moves no rational.
   mutable std::unique_ptr<std::array<Q, 3>> q;
@@ -141,7 +144,11 @@ struct CoverCheck::Impl {
   }
   const std::array<Q, 3>& exact(int id) const {
     const Line& L = lines[std::size_t(id)];
-    if (!L.q) {
+    if (!L.q && L.ring_edge[0]) {
+      const Pt2<Q> &p = *L.ring_edge[0], &q = *L.ring_edge[1];
+      const Q la = p[1] - q[1], lb = q[0] - p[0];
+      L.q = std::make_unique<std::array<Q, 3>>(std::array<Q, 3>{la, lb, Q(-(la * p[0] + lb * p[1]))});
+    } else if (!L.q) {
       const Q3 p = q3(L.plane[0]);
       const Q3 n = cross3(sub3(q3(L.plane[1]), p), sub3(q3(L.plane[2]), p));
       const Q d = -dot3(n, p), s(L.sign);
@@ -219,12 +226,19 @@ CoverCheck::CoverCheck(const PlaneFrame<Q>& frame, const std::vector<Pt2<Q>>& ri
   const std::size_t n = ring.size();
   impl_->lines.reserve(n + 4 * 8);  // the ring's lines, then four per occluder
   std::vector<int> piece;
+  CGAL::Protect_FPU_rounding<true> upward;  // the intervals' rounding mode, restored on return
+  std::array<std::array<IV, 2>, 8> small;   // the ring's points as intervals (on the stack when few)
+  std::vector<std::array<IV, 2>> big(n > small.size() ? n : 0);
+  std::array<IV, 2>* P = n > small.size() ? big.data() : small.data();
+  for (std::size_t e = 0; e < n; ++e) P[e] = {iv(ring[e][0]), iv(ring[e][1])};
   for (std::size_t e = 0; e < n; ++e) {
-    const Pt2<Q> &p = ring[e], &q = ring[(e + 1) % n];
+    const std::array<IV, 2> &p = P[e], &q = P[(e + 1) % n];
     Line L;  // the interior, on the left of p -> q (counter-clockwise), is positive
-    const Q la = p[1] - q[1], lb = q[0] - p[0];
-    L.q = std::make_unique<std::array<Q, 3>>(std::array<Q, 3>{la, lb, Q(-(la * p[0] + lb * p[1]))});
-    L.a = iv((*L.q)[0]), L.b = iv((*L.q)[1]), L.c = iv((*L.q)[2]);
+    // a = p_j - q_j, b = q_i - p_i, c = -(a p_i + b p_j): intervals that hold the exact
+    // coefficients, which wait until a sign needs them (exact()).
+    L.a = p[1] - q[1], L.b = q[0] - p[0];
+    L.c = -(L.a * p[0] + L.b * p[1]);
+    L.ring_edge[0] = &ring[e], L.ring_edge[1] = &ring[(e + 1) % n];
     if (ring_points.size() == n) {
       L.keys = {impl_->point_key(ring_points[e]), impl_->point_key(ring_points[(e + 1) % n]), -1};
       L.line_key = impl_->on_plane_line(ring_points[e], ring_points[(e + 1) % n]);

@@ -37,7 +37,8 @@ class CoverCheck {
   /// coordinates (counter-clockwise, no repeated or collinear vertex), `ring_points` the scene
   /// vertices at the ring's vertices when the ring is the whole scene triangle (they let lines
   /// through a shared vertex be recognised without arithmetic), else empty. `v`, the viewpoint,
-  /// must not lie in the receiver's plane. Scene units throughout.
+  /// must not lie in the receiver's plane. Scene units throughout. `frame` and `ring` must
+  /// outlive the check (exact coefficients are made from them when a sign needs them).
   CoverCheck(const PlaneFrame<mpq_class>& frame, const std::vector<Pt2<mpq_class>>& ring,
              const std::vector<Vec3>& ring_points, const Vec3& v);
   ~CoverCheck();
