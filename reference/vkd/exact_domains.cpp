@@ -54,6 +54,8 @@ ExactReference::Impl::Impl(const Scene& s) : scene(s) {
   for (const Triangle& t : s.triangles)
     tris.emplace_back(IK::Point_3(t[0][0], t[0][1], t[0][2]), IK::Point_3(t[1][0], t[1][1], t[1][2]),
                       IK::Point_3(t[2][0], t[2][1], t[2][2]));
+  boxes.reserve(tris.size());
+  for (const IK::Triangle_3& t : tris) boxes.push_back(t.bbox());
   tree.insert(tris.begin(), tris.end());
   tree.build();
 }

@@ -51,6 +51,7 @@ struct Receiver {
   Q3 cover_centroid;
   std::vector<Vec3> ring_points;  // when the ring is the whole scene triangle: its vertices, in ring order
   std::vector<Halfspace> base;  // the receiver plane's half-spaces N . (q - A) >= 0 and <= 0
+  std::array<double, 3> cover_lo, cover_hi;  // bounds of cover3: min of down(), max of up() per axis
   std::vector<IVU3> cover3_iv;  // cover3 and its centroid as intervals (the pyramid's planes)
   IVU3 cover_centroid_iv;
   std::vector<std::array<IVU, 2>> cover_iv;  // the cover as intervals (the passes' filters)
@@ -78,6 +79,7 @@ using namespace exact_detail;
 struct ExactReference::Impl {
   const Scene& scene;
   std::vector<IK::Triangle_3> tris;
+  std::vector<CGAL::Bbox_3> boxes;  // tris[t].bbox(), once
   AabbTree tree;
   Vec3 scene_extent{0, 0, 0};  // max |q_m| over the scene's vertices: bounds every node box of the tree
 
@@ -128,6 +130,8 @@ struct ExactReference::Impl {
 
   // A box that holds conv(v, P) (outward-rounded bounds of v and of P's points).
   static CGAL::Bbox_3 pyramid_box(const std::vector<Q3>& P, const Q3& v);
+  // The same box for P = r.cover3 from the receiver's stored bounds.
+  static CGAL::Bbox_3 pyramid_box(const Receiver& r, const Q3& v);
 
   // Moves to `dropped` the candidates whose boxes certainly miss the pyramid conv(v, W) (on the
   // receiver plane's v side, `base`) over the polygon W = `within` (points as intervals of doubles,

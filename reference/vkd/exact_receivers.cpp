@@ -91,6 +91,9 @@ std::vector<Receiver> ExactReference::Impl::receivers(const Q3& lo, const Q3& hi
     r.ring = std::move(ring);
     for (const auto& p : r.cover) r.cover_iv.push_back({ivu(p[0]), ivu(p[1])});
     for (const Q3& P : r.cover3) r.cover3_iv.push_back({ivu(P[0]), ivu(P[1]), ivu(P[2])});
+    for (int m = 0; m < 3; ++m) r.cover_lo[m] = HUGE_VAL, r.cover_hi[m] = -HUGE_VAL;
+    for (const Q3& P : r.cover3)
+      for (int m = 0; m < 3; ++m) r.cover_lo[m] = std::min(r.cover_lo[m], down(P[m])), r.cover_hi[m] = std::max(r.cover_hi[m], up(P[m]));
     for (int m = 0; m < 3; ++m) r.cover_centroid_iv[m] = ivu(r.cover_centroid[m]);
     r.base.reserve(2);
     r.base.emplace_back(f.N, f.A);

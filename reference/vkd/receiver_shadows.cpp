@@ -40,8 +40,7 @@ std::vector<std::size_t> ExactReference::Impl::block_candidates(const std::vecto
   double lo[3], hi[3];
   for (int m = 0; m < 3; ++m) lo[m] = HUGE_VAL, hi[m] = -HUGE_VAL;
   for (std::size_t i = b; i < e; ++i)
-    for (const Q3& p : rs[i].cover3)
-      for (int m = 0; m < 3; ++m) lo[m] = std::min(lo[m], down(p[m])), hi[m] = std::max(hi[m], up(p[m]));
+    for (int m = 0; m < 3; ++m) lo[m] = std::min(lo[m], rs[i].cover_lo[m]), hi[m] = std::max(hi[m], rs[i].cover_hi[m]);
   // conv(vd, B): the planes of B's faces that vd does not see, and the planes through vd and
   // each edge between a face it sees and one it does not (vd inside or on B: B itself).
   auto corner = [&](int m, int sm, int n, int sn, int c, int sc) {
@@ -77,7 +76,7 @@ std::vector<std::size_t> ExactReference::Impl::block_candidates(const std::vecto
                             std::max(hi[1], vd[1]), std::max(hi[2], vd[2]));
   if (from) {  // the traversal's own test on each triangle of the larger pool, in its order (sorted)
     for (std::size_t t : *from)
-      if (box_may_meet(planes, region, tris[t].bbox())) out.push_back(t);
+      if (box_may_meet(planes, region, boxes[t])) out.push_back(t);
     return out;
   }
   PolytopeTraversal<Primitive, TriIt> trav{planes, region, tris.begin(), out};
@@ -119,6 +118,12 @@ CGAL::Bbox_3 ExactReference::Impl::pyramid_box(const std::vector<Q3>& P, const Q
   return CGAL::Bbox_3(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
 }
 
+CGAL::Bbox_3 ExactReference::Impl::pyramid_box(const Receiver& r, const Q3& v) {
+  double lo[3], hi[3];
+  for (int m = 0; m < 3; ++m) lo[m] = std::min(down(v[m]), r.cover_lo[m]), hi[m] = std::max(up(v[m]), r.cover_hi[m]);
+  return CGAL::Bbox_3(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+}
+
 void ExactReference::Impl::drop_outside_within(const Receiver& r, const Vec3& vd, const Halfspace& base,
                                                const std::vector<IV2>& within, std::vector<std::size_t>& cands,
                                                std::vector<std::size_t>& dropped) const {
@@ -139,7 +144,7 @@ void ExactReference::Impl::drop_outside_within(const Receiver& r, const Vec3& vd
   const CGAL::Bbox_3 region = pyramid_box(w3, q3(vd));
   std::size_t k = 0;
   for (std::size_t o : cands) {
-    if (box_may_meet(all, region, tris[o].bbox())) cands[k++] = o;
+    if (box_may_meet(all, region, boxes[o])) cands[k++] = o;
     else dropped.push_back(o);
   }
   cands.resize(k);
@@ -174,7 +179,7 @@ ShadowSet ExactReference::Impl::shadows(const Receiver& r, const Vec3& vd, const
   const std::vector<Halfspace> planes = pyramid_sides(r.cover3, r.cover3_iv, r.cover_centroid, r.cover_centroid_iv, vd);
   const Halfspace& base = r.base[sside > 0 ? 0 : 1];
   // Conservative candidates: triangles whose boxes meet the pyramid's bounding box.
-  const CGAL::Bbox_3 region = pyramid_box(r.cover3, v);
+  const CGAL::Bbox_3 region = pyramid_box(r, v);
   std::vector<const Halfspace*> all_planes;  // pruning by the certified box bound (a filter)
   if (r.filters) {
     all_planes.push_back(&base);
@@ -185,7 +190,7 @@ ShadowSet ExactReference::Impl::shadows(const Receiver& r, const Vec3& vd, const
     cands = *only;
   } else if (pool && r.filters) {
     for (std::size_t o : *pool)
-      if (box_may_meet(all_planes, region, tris[o].bbox())) cands.push_back(o);
+      if (box_may_meet(all_planes, region, boxes[o])) cands.push_back(o);
   } else {
     PolytopeTraversal<Primitive, TriIt> trav{all_planes, region, tris.begin(), cands};
     tree.traversal(PolytopeQuery{}, trav);
