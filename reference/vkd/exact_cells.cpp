@@ -88,12 +88,13 @@ std::vector<Vec3> lift_ring(const PlaneFrame<Q>& f, const QRing& r) {
 void split_piece(DomainPiece& piece, const Q3& x, const Q3& invh) {
   const ExactPieceGeometry& g = *piece.exact;
   piece.cells.clear();
-  if (g.rings.size() == 1 && convex_ccw(g.rings[0])) {
+  const std::vector<QRing>& rings = g.exact_rings();
+  if (rings.size() == 1 && convex_ccw(rings[0])) {
     piece.cells.push_back({piece.rings[0], piece.area, piece.kernel_integral});
     return;
   }
   CDT cdt;
-  for (const auto& r : g.rings) {
+  for (const auto& r : rings) {
     std::vector<EK::Point_2> pts;
     for (const auto& p : r) pts.emplace_back(EK::FT(p[0]), EK::FT(p[1]));
     cdt.insert_constraint(pts.begin(), pts.end(), true);

@@ -105,6 +105,10 @@ struct ExactReference::Impl {
   void integrate(const std::shared_ptr<const PieceFrame>& plane, const std::vector<QRing>& rings,
                  const std::shared_ptr<const PieceBox>& box, std::size_t t, bool keep, Domain& d,
                  bool deferred = true) const;
+  // The same for a piece's geometry (its rings as rationals, or as enclosures with their
+  // rationals made on demand: exact_piece.h's LazyRings; `keep` makes them at once).
+  void integrate(const std::shared_ptr<const ExactPieceGeometry>& geom, const std::shared_ptr<const PieceBox>& box,
+                 std::size_t t, bool keep, Domain& d, bool deferred) const;
 
   // --- receiver_shadows.cpp
   // Whether the occluders `few` hide the whole receiver r from v, exactly (cover_check.h); nullopt

@@ -7,7 +7,9 @@
 
 #include <array>
 #include <cmath>
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "vkd/dd_interval.h"
@@ -61,12 +63,36 @@ struct PieceBox {
         invh_dd{dd_interval(invh_[0]), dd_interval(invh_[1]), dd_interval(invh_[2])} {}
 };
 
+/// A piece's rings as certified double-double enclosures, made at once, and their exact
+/// rationals, made once by `exact` on the first call of exact() (thread-safe).
+class LazyRings {
+ public:
+  using Rings = std::vector<std::vector<Pt2<mpq_class>>>;
+  LazyRings(std::vector<std::vector<Pt2<DDInterval>>> dd, std::function<Rings()> exact)
+      : dd_(std::move(dd)), make_(std::move(exact)) {}
+  const Rings& exact() const {
+    std::call_once(once_, [this] { q_ = make_(); });
+    return q_;
+  }
+  const std::vector<std::vector<Pt2<DDInterval>>>& dd() const { return dd_; }
+
+ private:
+  std::vector<std::vector<Pt2<DDInterval>>> dd_;
+  std::function<Rings()> make_;
+  mutable std::once_flag once_;
+  mutable Rings q_;
+};
+
 /// A piece exactly as computed: rational rings in the projection coordinates of its triangle's
-/// plane frame (outer ring counter-clockwise, then holes clockwise).
+/// plane frame (outer ring counter-clockwise, then holes clockwise), given as rationals (`rings`)
+/// or, when `lazy` is set, as enclosures whose rationals are made only when asked for (exact_rings()).
 struct ExactPieceGeometry {
   std::shared_ptr<const PieceFrame> plane;
   std::vector<std::vector<Pt2<mpq_class>>> rings;
+  std::shared_ptr<const LazyRings> lazy;
   const PlaneFrame<mpq_class>& frame() const { return plane->frame; }
+  /// The exact rings (of `lazy` when set, else `rings`).
+  const std::vector<std::vector<Pt2<mpq_class>>>& exact_rings() const { return lazy ? lazy->exact() : rings; }
 };
 
 /// The exact ring integrals (kernel without (3/4)^3 and area, both in projection coordinates) of
@@ -121,10 +147,11 @@ I ring_kernel_enclosure_of(const PlaneFrame<mpq_class>& f, const std::vector<std
 /// The piece's rings converted to I by `conv`.
 template <class I, class Conv>
 std::vector<std::vector<Pt2<I>>> convert_rings(const ExactPieceGeometry& g, const Conv& conv) {
-  std::vector<std::vector<Pt2<I>>> out(g.rings.size());
-  for (std::size_t r = 0; r < g.rings.size(); ++r) {
-    out[r].reserve(g.rings[r].size());
-    for (const auto& p : g.rings[r]) out[r].push_back({conv(p[0]), conv(p[1])});
+  const auto& rings = g.exact_rings();
+  std::vector<std::vector<Pt2<I>>> out(rings.size());
+  for (std::size_t r = 0; r < rings.size(); ++r) {
+    out[r].reserve(rings[r].size());
+    for (const auto& p : rings[r]) out[r].push_back({conv(p[0]), conv(p[1])});
   }
   return out;
 }
@@ -175,9 +202,15 @@ inline void integrate_rings_deferred(std::shared_ptr<const ExactPieceGeometry> g
                                      SqrtSum& factor, SqrtSum& area) {
   using Q = mpq_class;
   const PieceFrame& pf = *geom->plane;
-  const auto& rings = geom->rings;
-  if (rings.empty() || rings[0].empty()) return;
-  const std::vector<std::vector<Pt2<DDInterval>>> dd = convert_rings<DDInterval>(*geom, [](const Q& q) { return dd_interval(q); });
+  // The vertices' enclosures: those of lazy rings (whose rationals wait for a fallback), else
+  // made from the rationals.
+  std::vector<std::vector<Pt2<DDInterval>>> converted;
+  if (!geom->lazy) {
+    if (geom->rings.empty() || geom->rings[0].empty()) return;
+    converted = convert_rings<DDInterval>(*geom, [](const Q& q) { return dd_interval(q); });
+  }
+  const std::vector<std::vector<Pt2<DDInterval>>>& dd = geom->lazy ? geom->lazy->dd() : converted;
+  if (dd.empty() || dd[0].empty()) return;
   // F = kernel_coef x K x |N| with K the deferred number below (finish_piece's formula); the area
   // (A2 / 2) x inv_nk x |N|.
   const DDInterval K = ring_kernel_enclosure_of<DDInterval>(pf.frame, dd, {pf.alpha_dd, pf.beta_dd, pf.gamma_dd},
@@ -194,7 +227,7 @@ inline void integrate_rings_deferred(std::shared_ptr<const ExactPieceGeometry> g
       mpfr_set(rhi, k.hi(), MPFR_RNDU);
     };
     auto c = std::make_shared<const DeferredRational>(lo, hi, std::move(refine), [geom, box] {
-      return exact_ring_integral(geom->frame(), geom->rings, box->x, box->invh).kernel;
+      return exact_ring_integral(geom->frame(), geom->exact_rings(), box->x, box->invh).kernel;
     });
     mpfr_clear(lo);
     mpfr_clear(hi);
@@ -205,14 +238,14 @@ inline void integrate_rings_deferred(std::shared_ptr<const ExactPieceGeometry> g
     mpfr_t lo, hi;
     dd_to_mpfr(A2, lo, hi, 0.5);
     auto c = std::make_shared<const DeferredRational>(lo, hi, [geom] {
-      Q a = rings_area2(geom->rings);
+      Q a = rings_area2(geom->exact_rings());
       return Q(a / 2);
     });
     mpfr_clear(lo);
     mpfr_clear(hi);
     area.add_times_norm(pf.inv_nk, std::move(c), pf.norm);
   } else {  // exactly, at once
-    const Q area_coef = rings_area2(rings) / 2 * pf.inv_nk;
+    const Q area_coef = rings_area2(geom->exact_rings()) / 2 * pf.inv_nk;
     if (area_coef > 0) area.add_times_norm(area_coef, pf.norm);
   }
 }

@@ -112,19 +112,23 @@ void ExactReference::Impl::integrate(const std::shared_ptr<const PieceFrame>& pl
                                      const std::shared_ptr<const PieceBox>& box, std::size_t t, bool keep, Domain& d,
                                      bool deferred) const {
   if (rings.empty() || rings[0].empty()) return;
+  integrate(std::make_shared<const ExactPieceGeometry>(ExactPieceGeometry{plane, rings, nullptr}), box, t, keep, d, deferred);
+}
+
+void ExactReference::Impl::integrate(const std::shared_ptr<const ExactPieceGeometry>& geom, const std::shared_ptr<const PieceBox>& box,
+                                     std::size_t t, bool keep, Domain& d, bool deferred) const {
   SqrtSum F, A;
-  const PlaneFrame<Q>& f = plane->frame;
-  auto geom = std::make_shared<const ExactPieceGeometry>(ExactPieceGeometry{plane, rings});
+  const PlaneFrame<Q>& f = geom->frame();
   // The closed form (exact_piece.h): the area and the kernel integral as certified enclosures
   // that become exact only where a rounding or a comparison needs them.
   if (deferred) integrate_rings_deferred(geom, box, F, A);
-  else integrate_rings(f, rings, box->x, box->invh, F, A);
+  else integrate_rings(f, geom->exact_rings(), box->x, box->invh, F, A);
   d.factor.add(F);
   d.area.add(A);
   if (keep) {
     DomainPiece piece;
     piece.triangle = t;
-    for (const auto& r : rings) {
+    for (const auto& r : geom->exact_rings()) {
       std::vector<Vec3> rr;
       for (const auto& p : r) {
         Q3 P = f.lift(p);
@@ -134,7 +138,7 @@ void ExactReference::Impl::integrate(const std::shared_ptr<const PieceFrame>& pl
     }
     piece.area = A;
     piece.kernel_integral = F;
-    piece.exact = std::move(geom);
+    piece.exact = geom;
     d.pieces.push_back(std::move(piece));
   }
 }

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 
+#include "vkd/exact_piece.h"  // dd_interval
 #include "vkd/geometry.h"
 #include "vkd/polygon_integral.h"
 
@@ -30,6 +31,21 @@ struct Dyadic {
     if (mpz_popcount(d.get_mpz_t()) != 1) return false;
     out = Dyadic(q.get_num(), -long(mpz_sizeinbase(d.get_mpz_t(), 2) - 1));
     return true;
+  }
+  /// A certified double-double enclosure (dd_interval.h): hi = m truncated to a double, lo = the
+  /// rest truncated (error below 2^-52 |lo|; none when the rest has at most 53 bits), times 2^e
+  /// (exact but for underflow, which 2^-1000 covers; m 2^e far below 2^900, as a scene's planes).
+  DDInterval enclosure() const {
+    if (m == 0) return DDInterval(0);
+    const double hi = mpz_get_d(m.get_mpz_t());
+    mpz_class r(hi);
+    r = m - r;
+    const double lo = mpz_get_d(r.get_mpz_t());
+    const int x = int(e);
+    const bool exact = mpz_sizeinbase(r.get_mpz_t(), 2) <= 53 && x > -900;  // (and the scaling cannot underflow)
+    const DD d = DD::fast_two_sum(hi, lo);
+    return DDInterval::around(DD::raw(std::ldexp(d.hi, x), std::ldexp(d.lo, x)),
+                              exact ? 0.0 : std::ldexp(std::fabs(lo) * 0x1p-52, x) * (1 + 0x1p-48) + 0x1p-1000);
   }
   friend Dyadic operator*(const Dyadic& a, const Dyadic& b) { return Dyadic(a.m * b.m, a.e + b.e); }
   friend Dyadic operator+(const Dyadic& a, const Dyadic& b) {
@@ -67,6 +83,10 @@ class LinePlane {
   LinePlane(const std::array<mpq_class, 3>& N, const std::array<mpq_class, 3>& A, int i, int j)
       : N_(N), A_(A), i_(i), j_(j) {
     for (int m = 0; m < 3 && dyadic_; ++m) dyadic_ = Dyadic::of(N[m], Nd_[m]) && Dyadic::of(A[m], Ad_[m]);
+    for (int m = 0; m < 3; ++m) {
+      Ndd_[m] = dyadic_ ? Nd_[m].enclosure() : dd_interval(N[m]);
+      Add_[m] = dyadic_ ? Ad_[m].enclosure() : dd_interval(A[m]);
+    }
   }
   Pt2<mpq_class> meet(const Vec3& a, const Vec3& b) const {
     if (!dyadic_) {
@@ -82,9 +102,22 @@ class LinePlane {
     const Dyadic sa = s(a), sb = s(b), w = sa - sb;
     return {quotient(Dyadic(b[i_]) * sa - Dyadic(a[i_]) * sb, w), quotient(Dyadic(b[j_]) * sa - Dyadic(a[j_]) * sb, w)};
   }
+  /// The same point as certified double-double enclosures (dd_interval.h) from the doubles, no
+  /// rational: false when the divisor's enclosure is not clear of zero.
+  bool meet_dd(const Vec3& a, const Vec3& b, Pt2<DDInterval>& out) const {
+    auto s = [&](const Vec3& q) {
+      DDInterval t = Ndd_[0] * (DDInterval(q[0]) - Add_[0]);
+      for (int m = 1; m < 3; ++m) t += Ndd_[m] * (DDInterval(q[m]) - Add_[m]);
+      return t;
+    };
+    const DDInterval sa = s(a), sb = s(b), w = sa - sb;
+    return divide(DDInterval(b[i_]) * sa - DDInterval(a[i_]) * sb, w, out[0]) &&
+           divide(DDInterval(b[j_]) * sa - DDInterval(a[j_]) * sb, w, out[1]);
+  }
 
  private:
   std::array<mpq_class, 3> N_, A_;
+  std::array<DDInterval, 3> Ndd_, Add_;  // N and A as enclosures
   std::array<Dyadic, 3> Nd_{Dyadic(0.0), Dyadic(0.0), Dyadic(0.0)}, Ad_{Dyadic(0.0), Dyadic(0.0), Dyadic(0.0)};
   int i_, j_;
   bool dyadic_ = true;

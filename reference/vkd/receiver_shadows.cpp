@@ -379,7 +379,8 @@ ShadowSet ExactReference::Impl::shadows(const Receiver& r, const Vec3& vd, const
   // the caller, so the line meets the plane in one point): p_m = (b_m s(a) - a_m s(b)) /
   // (s(a) - s(b)) (m = fi, fj, invariant to the scale of s). A lazy point: intervals now (s by
   // the plane's interval evaluation), its rational computed in one go (LinePlane::meet, integer
-  // arithmetic on the doubles) when some predicate or the integration asks for it.
+  // arithmetic on the doubles) when some predicate asks for it; the integration takes the same
+  // point's double-double enclosure from the doubles (LinePlane::meet_dd), no rational.
   const auto plane_q = std::make_shared<const LinePlane>(r.frame().N, r.frame().A, fi, fj);
   auto on_plane = [&](const Vec3& a, const Vec3& b) {
     {
@@ -387,7 +388,8 @@ ShadowSet ExactReference::Impl::shadows(const Receiver& r, const Vec3& vd, const
       const IVU sa = side_of_plane.eval_up(a), sb = side_of_plane.eval_up(b), den = sa - sb;
       if (den.inf() > 0 || den.sup() < 0)
         return recipe_point((IVU(b[fi]) * sa - IVU(a[fi]) * sb) / den, (IVU(b[fj]) * sa - IVU(a[fj]) * sb) / den,
-                            [plane_q, a, b] { return plane_q->meet(a, b); });
+                            [plane_q, a, b] { return plane_q->meet(a, b); },
+                            [plane_q, a, b](DDP2& e) { return plane_q->meet_dd(a, b, e); });
     }
     // The intervals do not show the ends at different levels: the rational at once.
     const QP2 e = plane_q->meet(a, b);

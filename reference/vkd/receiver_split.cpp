@@ -165,11 +165,9 @@ bool ExactReference::Impl::split_receiver(const Receiver& r, const std::vector<c
   }
   WindingContext& pts = arr.points;
   // A face's ring without its collinear vertices (decided exactly; a dropped vertex that no
-  // predicate needed exactly is never evaluated), in exact rationals.
+  // predicate needed exactly is never evaluated): its points' ids.
   auto ring_of = [&](const std::vector<int>& ids) {
-    QRing q;
-    for (int i : simplify_ring(ids, [&](int a, int b, int c) { return pts.collinear(a, b, c); })) q.push_back(pts.exact(i));
-    return q;
+    return simplify_ring(ids, [&](int a, int b, int c) { return pts.collinear(a, b, c); });
   };
   if (region) {
     region->valid = true;
@@ -179,6 +177,38 @@ bool ExactReference::Impl::split_receiver(const Receiver& r, const std::vector<c
   for (const WindingFace& f : arr.faces) {
     const Region g = f.region;
     visible = visible || g == Region::Visible;
+    Domain* d = g == Region::Visible ? vis : g == Region::Hidden ? hid : nullptr;
+    if (d) {
+      // The rings as the points' enclosures (no rational: exact_piece.h's LazyRings), with the
+      // points' objects, whose exact values the rationals are made of if a fallback asks.
+      std::vector<std::vector<DDP2>> dd;
+      std::vector<std::vector<EP2>> objects;
+      auto add_ring = [&](const std::vector<int>& ids) {  // (a ring left empty adds nothing to an integral)
+        const std::vector<int> kept = ring_of(ids);
+        if (kept.empty()) return false;
+        dd.emplace_back();
+        objects.emplace_back();
+        for (int i : kept) {
+          dd.back().push_back(pts.enclosure(i));
+          objects.back().push_back(pts.object(i));
+        }
+        return true;
+      };
+      // The fan of the integral starts at the first outer ring's first vertex: none, no piece.
+      if (!f.outer.empty() && add_ring(f.outer[0])) {
+        for (std::size_t k = 1; k < f.outer.size(); ++k) add_ring(f.outer[k]);
+        for (const auto& c : f.holes) add_ring(c);
+        auto exact = [objects = std::move(objects)] {
+          LazyRings::Rings q(objects.size());
+          for (std::size_t k = 0; k < objects.size(); ++k)
+            for (const EP2& p : objects[k]) q[k].push_back(exact_of(p));
+          return q;
+        };
+        auto geom = std::make_shared<const ExactPieceGeometry>(
+            ExactPieceGeometry{r.plane, {}, std::make_shared<const LazyRings>(std::move(dd), std::move(exact))});
+        integrate(geom, box, r.t, keep, *d, r.filters);
+      }
+    }
     if (region && g == Region::Visible) {  // the face lies on the left of each of its edges
       auto add = [&](const std::vector<int>& ids) {
         for (std::size_t k = 0; k < ids.size(); ++k) region->edges.emplace_back(pts.object(ids[k]), pts.object(ids[(k + 1) % ids.size()]));
@@ -186,16 +216,6 @@ bool ExactReference::Impl::split_receiver(const Receiver& r, const std::vector<c
       for (const auto& c : f.outer) add(c);
       for (const auto& c : f.holes) add(c);
     }
-    Domain* d = g == Region::Visible ? vis : g == Region::Hidden ? hid : nullptr;
-    if (!d) continue;
-    std::vector<QRing> rings;
-    for (const auto& c : f.outer) rings.push_back(ring_of(c));
-    if (rings.empty() || rings[0].empty()) continue;
-    for (const auto& c : f.holes) {
-      QRing h = ring_of(c);
-      if (!h.empty()) rings.push_back(std::move(h));
-    }
-    integrate(r.plane, rings, box, r.t, keep, *d, r.filters);
   }
   return visible;
 }

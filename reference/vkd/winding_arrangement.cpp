@@ -111,13 +111,23 @@ void trim_to_rectangle(WCurve& c, const std::array<double, 4>& r) {
     std::array<IVU, 2> p;
     p[ax] = IVU(bound);
     p[o] = IVU(lo, hi);
-    const EP2 q = recipe_point(p[0], p[1], [A, B, bound, ax, o] {
-      const QP2 a = exact_of(A), b = exact_of(B);
-      QP2 e;
-      e[ax] = mpq_class(bound);
-      e[o] = a[o] + (e[ax] - a[ax]) * (b[o] - a[o]) / (b[ax] - a[ax]);
-      return e;
-    });
+    const EP2 q = recipe_point(
+        p[0], p[1],
+        [A, B, bound, ax, o] {
+          const QP2 a = exact_of(A), b = exact_of(B);
+          QP2 e;
+          e[ax] = mpq_class(bound);
+          e[o] = a[o] + (e[ax] - a[ax]) * (b[o] - a[o]) / (b[ax] - a[ax]);
+          return e;
+        },
+        [A, B, bound, ax, o](DDP2& e) {  // the same formula on the ends' enclosures
+          const DDP2 a = enclosure_of(A), b = enclosure_of(B);
+          e[ax] = DDInterval(bound);
+          DDInterval t;
+          if (!divide(e[ax] - a[ax], b[ax] - a[ax], t)) return false;
+          e[o] = a[o] + t * (b[o] - a[o]);
+          return true;
+        });
     if (a_out) c.a = q, ia = p;
     else c.b = q, ib = p;
     moved = true;
@@ -181,6 +191,36 @@ const QP2& WindingContext::exact_nearest(int id) {
   return *e;
 }
 
+const DDP2& WindingContext::enclosure(int id) {
+  if (enclosures_.size() < points_.size()) enclosures_.resize(points_.size());
+  if (const std::optional<DDP2>& d = enclosures_[std::size_t(id)]) return *d;
+  DDP2 e;
+  bool made = false;
+  if (const std::optional<EP2>& o = objects_[std::size_t(id)]) {
+    e = enclosure_of(*o);
+    made = true;
+  } else if (!exact_[std::size_t(id)]) {
+    const std::array<int, 2> cr = crossing_of_[std::size_t(id)];
+    const std::array<int, 2> s = seg_ends_[std::size_t(cr[0])], t = seg_ends_[std::size_t(cr[1])];
+    const DDP2 a0 = enclosure(s[0]), a1 = enclosure(s[1]), b0 = enclosure(t[0]), b1 = enclosure(t[1]);
+    made = crossing_enclosure(a0, a1, b0, b1, e);
+  }
+  // An enclosure around a double (a coordinate that may be that double exactly, as on
+  // axis-aligned scenes; almost never otherwise): the exact value instead, whose intervals are
+  // that double alone where it is one, for every later filter (the point's object's too).
+  auto around_a_double = [](const DDInterval& d) {
+    const IVU i = narrowed_interval(IVU(-HUGE_VAL, HUGE_VAL), d);
+    return i.inf() < i.sup() && std::nextafter(i.inf(), HUGE_VAL) < i.sup();
+  };
+  if (made && (around_a_double(e[0]) || around_a_double(e[1]))) made = false;
+  if (!made) {  // as said, or a crossing whose exact value is known, or whose divisor the enclosures do not separate from zero
+    const QP2& q = exact_nearest(id);
+    e = {dd_interval(q[0]), dd_interval(q[1])};
+  }
+  enclosures_[std::size_t(id)] = e;  // (the vector was sized before any recursion)
+  return *enclosures_[std::size_t(id)];
+}
+
 const QP2& WindingContext::exact_here(int id) {
   const std::optional<QP2>& e = exact_[std::size_t(id)];
   if (e) return *e;
@@ -201,9 +241,18 @@ const EP2& WindingContext::object(int id) {
   const std::array<int, 2> cr = crossing_of_[std::size_t(id)];
   const std::array<int, 2> s = seg_ends_[std::size_t(cr[0])], t = seg_ends_[std::size_t(cr[1])];
   const Point& p = points_[std::size_t(id)];
-  o = recipe_point(p.x, p.y,
-                   [a0 = *objects_[std::size_t(s[0])], a1 = *objects_[std::size_t(s[1])], b0 = *objects_[std::size_t(t[0])],
-                    b1 = *objects_[std::size_t(t[1])]] { return crossing_value(exact_of(a0), exact_of(a1), exact_of(b0), exact_of(b1)); });
+  const EP2 &a0 = *objects_[std::size_t(s[0])], &a1 = *objects_[std::size_t(s[1])], &b0 = *objects_[std::size_t(t[0])],
+            &b1 = *objects_[std::size_t(t[1])];
+  IVU x = p.x, y = p.y;
+  if (const std::optional<DDP2>& d = enclosures_.size() > std::size_t(id) ? enclosures_[std::size_t(id)] : std::nullopt) {
+    // Its enclosure is known (the point was integrated): the intervals around it, narrower.
+    x = narrowed_interval(x, (*d)[0]), y = narrowed_interval(y, (*d)[1]);
+  }
+  o = recipe_point(
+      x, y, [a0, a1, b0, b1] { return crossing_value(exact_of(a0), exact_of(a1), exact_of(b0), exact_of(b1)); },
+      [a0, a1, b0, b1](DDP2& e) {
+        return crossing_enclosure(enclosure_of(a0), enclosure_of(a1), enclosure_of(b0), enclosure_of(b1), e);
+      });
   return *o;
 }
 

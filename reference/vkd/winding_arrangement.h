@@ -20,12 +20,14 @@
 #include <utility>
 #include <vector>
 
+#include "vkd/dd_interval.h"
 #include "vkd/polygon_integral.h"
 
 namespace vkd::exact_detail {
 
 using EP2 = cgal::ExactKernel::Point_2;
 using QP2 = Pt2<mpq_class>;
+using DDP2 = Pt2<DDInterval>;  // a point's certified double-double enclosure (recipe_point.h)
 using IVU = CGAL::Interval_nt<false>;  // unprotected: only inside an upward-rounding scope (exact_rational.h)
 
 // Winding increments carried by an arrangement curve: crossing the curve, directed from its
@@ -108,6 +110,11 @@ class WindingContext {
 
   // The exact value; outside the sweep's scope (rounding to nearest: CGAL's lazy evaluation assumes it).
   const QP2& exact(int id) { return exact_nearest(id); }
+  // A certified double-double enclosure of the point, without its rational where that can be
+  // avoided: its object's (recipe_point.h's enclosure_of), or for a crossing, the crossing of its
+  // segments' line points' enclosures; from the exact value otherwise. Outside the sweep's scope
+  // (double-double arithmetic needs rounding to nearest).
+  const DDP2& enclosure(int id);
   // The point as an EP2 object (the same object for every use of the id): the input object
   // itself; for a crossing, one built from its exact value if that is known, else a lazy
   // recipe point (recipe_point.h) that computes it from the segments' end objects only if asked
@@ -122,6 +129,7 @@ class WindingContext {
   std::vector<Point> points_;
   std::vector<std::array<int, 2>> crossing_of_;  // per id: the two segments, or (-1, -1) for an input point
   std::vector<std::optional<QP2>> exact_;
+  std::vector<std::optional<DDP2>> enclosures_;  // enclosure()'s, by id (sized when first asked: the sweep is over)
   std::vector<std::array<int, 2>> seg_ends_;     // per segment: the ids of its line points, left to right
   std::vector<char> seg_vertical_;
   std::unordered_map<std::ptrdiff_t, int> by_object_;  // by the EP2's representation (CGAL::Handle::id)

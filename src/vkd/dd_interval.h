@@ -9,8 +9,8 @@
 // blocks of double-word arithmetic", ACM TOMS 44(2), 2017), with u = 2^-53: addition (their
 // AccurateDWPlusDW, our operator+) 3u^2 + 13u^3, multiplication (DWTimesDW1/2/3, ours with or
 // without a fused multiply-add) at most 7u^2, relative to the exact result of the midpoints. vkd
-// uses 2^-100 (> 8 times either bound) for both, and division by an exact divisor only, bounded
-// by 2^-96 (their DWDivDW bound is 15u^2 < 2^-102). Radii are computed in round-to-nearest
+// uses 2^-100 (> 8 times either bound) for both, and division (operator/ by an exact divisor,
+// divide() by an inexact one) bounded by 2^-96 (their DWDivDW bound is 15u^2 < 2^-102). Radii are computed in round-to-nearest
 // double arithmetic and then enlarged by the relative factor 1 + 2^-48, which covers the at most
 // five roundings of each radius formula; an absolute 2^-1000 per operation covers underflow of
 // the low parts. Not for values beyond about 2^900 in magnitude (no overflow handling).
@@ -72,6 +72,29 @@ class DDInterval {
     q.m_ = a.m_ / b.m_;
     q.r_ = widen(a.r_ / std::fabs(b.m_.hi) + 0x1p-96 * std::fabs(q.m_.hi));
     return q;
+  }
+  /// Division by an inexact divisor: false (q unchanged) when b's enclosure is not clear of zero
+  /// (r_b >= |m_b.hi| / 2). For values x, y within a and b, |x / y - m_a / m_b| <=
+  /// (r_a + |m_a / m_b| r_b) / (|m_b| - r_b); with |m_a / m_b| <= |q.hi| (1 + 2^-50) (the
+  /// quotient's rounding, 2^-96, is far below), |m_b| >= |m_b.hi| (1 - 2^-52), plus the quotient's
+  /// own rounding bound as in operator/.
+  friend bool divide(const DDInterval& a, const DDInterval& b, DDInterval& q) {
+    const double mb = std::fabs(b.m_.hi);
+    if (!(b.r_ < 0.5 * mb)) return false;
+    if (b.r_ == 0) {
+      q = a / b;
+      return true;
+    }
+    if (a.is_exact_zero()) {
+      q = DDInterval(0);
+      return true;
+    }
+    DDInterval out;
+    out.m_ = a.m_ / b.m_;
+    const double mq = std::fabs(out.m_.hi) * (1 + 0x1p-50);
+    out.r_ = widen((a.r_ + mq * b.r_) / (mb * (1 - 0x1p-50) - b.r_) + 0x1p-96 * mq);
+    q = out;
+    return true;
   }
   DDInterval& operator+=(const DDInterval& b) { return *this = *this + b; }
   DDInterval& operator-=(const DDInterval& b) { return *this = *this - b; }

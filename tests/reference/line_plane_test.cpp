@@ -2,7 +2,8 @@
 // against rationals, and LinePlane::meet against the definition (the 3-D point on the line
 // a + t (b - a) with N . (p - A) = 0, solved for t in rationals independently) on random
 // double inputs over a wide range of magnitudes, for dyadic planes (through double points) and
-// planes with non-dyadic coefficients (the rational path).
+// planes with non-dyadic coefficients (the rational path); the double-double enclosures
+// (LinePlane::meet_dd, Dyadic::enclosure) against the exact values.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -31,6 +32,12 @@ double random_double(std::mt19937_64& g, int lo, int hi) {
   return (g() & 1) ? -v : v;
 }
 
+// The enclosure holds q.
+bool holds(const DDInterval& x, const Q& q) {
+  const Q m = Q(x.mid().hi) + Q(x.mid().lo), r(x.rad());
+  return m - r <= q && q <= m + r;
+}
+
 }  // namespace
 
 TEST_CASE("line_plane: dyadic sums, products and quotients equal the rationals'", "[reference][line_plane]") {
@@ -56,7 +63,7 @@ TEST_CASE("line_plane: dyadic sums, products and quotients equal the rationals'"
 
 TEST_CASE("line_plane: meet is the line's point in the plane, for dyadic and rational planes", "[reference][line_plane]") {
   std::mt19937_64 g(7);
-  int dyadic = 0, rational = 0;
+  int dyadic = 0, rational = 0, enclosed = 0;
   for (int trial = 0; trial < 600; ++trial) {
     const int span = trial % 3 == 0 ? 40 : 4;  // some inputs over a wide range of magnitudes
     std::array<Q, 3> N, A;
@@ -81,9 +88,20 @@ TEST_CASE("line_plane: meet is the line's point in the plane, for dyadic and rat
     std::array<Q, 3> p;
     for (int m = 0; m < 3; ++m) p[m] = Q(a[m]) + t * (Q(b[m]) - Q(a[m]));
     REQUIRE(N[0] * (p[0] - A[0]) + N[1] * (p[1] - A[1]) + N[2] * (p[2] - A[2]) == 0);
-    const Pt2<Q> got = LinePlane(N, A, i, j).meet(a, b);
+    const LinePlane plane(N, A, i, j);
+    const Pt2<Q> got = plane.meet(a, b);
     REQUIRE(got[0] == p[std::size_t(i)]);
     REQUIRE(got[1] == p[std::size_t(j)]);
+    // The double-double enclosure from the doubles holds the exact point, to ~2^-100 relative
+    // of the terms (or gives up, only where the divisor's enclosure is not clear of zero).
+    Pt2<DDInterval> e;
+    if (plane.meet_dd(a, b, e)) {
+      ++enclosed;
+      for (int m = 0; m < 2; ++m) {
+        CAPTURE(m, e[m].mid().hi, e[m].mid().lo, e[m].rad());
+        REQUIRE(holds(e[m], got[m]));
+      }
+    }
     bool all_dyadic = true;
     Dyadic D(0.0);
     for (int m = 0; m < 3; ++m) all_dyadic = all_dyadic && Dyadic::of(N[m], D) && Dyadic::of(A[m], D);
@@ -91,4 +109,20 @@ TEST_CASE("line_plane: meet is the line's point in the plane, for dyadic and rat
   }
   CHECK(dyadic > 300);
   CHECK(rational > 100);
+  CHECK(enclosed > 500);
+}
+
+TEST_CASE("line_plane: a dyadic's double-double enclosure holds it", "[reference][line_plane]") {
+  std::mt19937_64 g(20261222);
+  for (int trial = 0; trial < 3000; ++trial) {
+    // products and sums of doubles: up to ~110 bits over exponents far apart
+    const double a = random_double(g, -300, 300), b = random_double(g, -300, 300), c = random_double(g, -60, 60);
+    const Dyadic D = trial % 3 == 0 ? Dyadic(a) : trial % 3 == 1 ? Dyadic(a) * Dyadic(b) : Dyadic(a) * Dyadic(b) + Dyadic(c);
+    CAPTURE(trial, a, b, c);
+    const DDInterval e = D.enclosure();
+    REQUIRE(holds(e, value(D)));
+    if (trial % 3 == 0) REQUIRE(e.rad() == 0);  // a double: exact
+    CHECK(e.rad() <= std::ldexp(std::fabs(e.mid().hi), -100));
+  }
+  REQUIRE(Dyadic(0.0).enclosure() == DDInterval(0));
 }

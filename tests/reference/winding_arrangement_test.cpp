@@ -112,6 +112,8 @@ std::vector<Face> plain_faces(const std::vector<WCurve>& in, std::size_t& edges)
   return out;
 }
 
+std::size_t g_enclosures_checked = 0;  // ring vertices whose enclosures filtered_faces checked
+
 // `objects_first`: every ring vertex's object (WindingContext::object) is built before its exact
 // value is asked for, so that crossings not yet evaluated are lazy recipe points whose exact
 // value is then computed through the object.
@@ -128,6 +130,23 @@ std::vector<Face> filtered_faces(const std::vector<WCurve>& in, std::size_t& edg
       for (const auto& r : f.holes)
         for (int i : r) wf.points.object(i);
     }
+  // Every ring vertex's double-double enclosure (WindingContext::enclosure: from its object's
+  // recipe or its segments' line points, without its rational where it can) holds its exact value.
+  std::vector<std::pair<int, DDP2>> enclosures;
+  for (const WindingFace& f : wf.faces)
+    for (const auto* rs : {&f.outer, &f.holes})
+      for (const auto& r : *rs)
+        for (int i : r) enclosures.emplace_back(i, wf.points.enclosure(i));
+  for (const auto& [i, e] : enclosures) {
+    const QP2& q = wf.points.exact(i);
+    for (int m = 0; m < 2; ++m) {
+      const Q mid = Q(e[m].mid().hi) + Q(e[m].mid().lo), rad(e[m].rad());
+      CAPTURE(i, m, q[m].get_str(), e[m].mid().hi, e[m].rad());
+      REQUIRE(mid - rad <= q[m]);
+      REQUIRE(q[m] <= mid + rad);
+    }
+  }
+  g_enclosures_checked += enclosures.size();
   std::vector<Face> out;
   for (const WindingFace& f : wf.faces) {
     Face F{f.region, {}, {}};
@@ -284,6 +303,7 @@ TEST_CASE("winding arrangement: the filtered faces equal the plain exact arrange
   CHECK(compared == 400);
   CHECK(nonempty > 200);
   CHECK(with_fallback > 50);  // the scenes do exercise the exact fallbacks
+  CHECK(g_enclosures_checked > 2000);
 }
 
 // The seeded labelling (WindingSeed: shadow windings from a point of known winding, by a walk that

@@ -101,6 +101,60 @@ TEST_CASE("DDInterval: exact zeros stay exact, and an inexact divisor is refused
   CHECK_THROWS(a / z);
 }
 
+TEST_CASE("DDInterval: divide by an inexact divisor holds the exact quotient, and refuses a divisor near zero",
+          "[dd_interval]") {
+  std::mt19937_64 g(20261222);
+  int divided = 0, refused = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double a = random_double(g, 30), b = random_double(g, 30);
+    const long p = 1 + long(g() % 97), q = 1 + long(g() % 89);
+    // Inexact operands (radii from the divisions), the divisor sometimes a difference that cancels
+    // (b/q - c with c within a few ulps of b/q: a relative radius far above 2^-100, or zero inside).
+    const DDInterval A = DDInterval(a) / DDInterval(p);
+    DDInterval B = DDInterval(b) / DDInterval(q);
+    mpq_class eb = mpq_class(b) / q;
+    if (trial % 5 == 0) {
+      const double c = std::nextafter(B.mid().hi, trial % 2 ? HUGE_VAL : -HUGE_VAL);
+      B = B - DDInterval(c);
+      eb -= c;
+    } else if (trial % 7 == 3) {  // B - B: an enclosure of zero (midpoint 0, a radius): refused
+      B = B - B;
+      eb = 0;
+    }
+    const mpq_class ea = mpq_class(a) / p;
+    CAPTURE(trial, a, b, p, q, B.mid().hi, B.rad());
+    REQUIRE(holds(A, ea));
+    REQUIRE(holds(B, eb));
+    DDInterval Q(7);
+    if (eb == 0) {
+      REQUIRE_FALSE(divide(A, B, Q));
+      ++refused;
+    } else if (divide(A, B, Q)) {
+      ++divided;
+      REQUIRE(B.rad() < 0.5 * std::fabs(B.mid().hi));
+      REQUIRE(holds(Q, ea / eb));
+      if (trial % 5 != 0) CHECK(relative_radius(Q, ea / eb) < 0x1p-93);
+      // and a chain: (A / B) * B holds A's value
+      REQUIRE(holds(Q * B, ea));
+    } else {
+      ++refused;
+      REQUIRE(Q == DDInterval(7));  // unchanged
+      REQUIRE_FALSE(B.rad() < 0.5 * std::fabs(B.mid().hi));
+    }
+  }
+  CHECK(divided > 15000);
+  CHECK(refused > 1000);
+  // An enclosure that holds zero, or reaches within half its midpoint of it, is refused; an exact
+  // divisor divides as operator/.
+  DDInterval out;
+  CHECK_FALSE(divide(DDInterval(1), DDInterval::around(vkd::DD(1e-31), 1e-30), out));
+  CHECK_FALSE(divide(DDInterval(1), DDInterval::around(vkd::DD(1e-30), 0.5e-30), out));
+  CHECK(divide(DDInterval(1), DDInterval::around(vkd::DD(1e-30), 0.4e-30), out));
+  CHECK_FALSE(divide(DDInterval(1), DDInterval(0), out));
+  REQUIRE(divide(DDInterval(1), DDInterval(3), out));
+  CHECK(out == DDInterval(1) / DDInterval(3));
+}
+
 TEST_CASE("DDInterval: certainly_positive only when every value of the enclosure is positive", "[dd_interval]") {
   std::mt19937_64 g(23);
   std::uniform_real_distribution<double> U(-1, 1);
