@@ -1,6 +1,7 @@
 #include "vkd/cover_guess.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "vkd/split_visibility.h"
@@ -38,6 +39,17 @@ std::optional<std::vector<std::size_t>> cover_guess(const GuideReceiver& r, cons
     double area2;
     std::size_t o;
     std::vector<P2> ring;
+    std::array<double, 4> box;  // x lo, x hi, y lo, y hi
+  };
+  auto box_of = [](const std::vector<P2>& ring) {
+    std::array<double, 4> b{HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+    for (const P2& q : ring) b = {std::min(b[0], q[0]), std::max(b[1], q[0]), std::min(b[2], q[1]), std::max(b[3], q[1])};
+    return b;
+  };
+  // Boxes apart by a gap: the convex polygons inside them do not meet (split_convex would leave
+  // no inside part with area).
+  auto apart = [](const std::array<double, 4>& a, const std::array<double, 4>& b) {
+    return a[1] < b[0] || b[1] < a[0] || a[3] < b[2] || b[3] < a[2];
   };
   const std::vector<P2>& rest0 = r.ring;
   std::vector<Shadow2> sh;
@@ -73,7 +85,8 @@ std::optional<std::vector<std::size_t>> cover_guess(const GuideReceiver& r, cons
           break;
         }
     if (covers) return std::vector<std::size_t>{o};
-    sh.push_back({a2, o, std::move(hull)});
+    const std::array<double, 4> hb = box_of(hull);
+    sh.push_back({a2, o, std::move(hull), hb});
   }
   std::sort(sh.begin(), sh.end(), [](const Shadow2& a, const Shadow2& b) { return a.area2 > b.area2 || (a.area2 == b.area2 && a.o < b.o); });
   std::vector<std::vector<P2>> rest{rest0}, next, outside;
@@ -84,6 +97,10 @@ std::optional<std::vector<std::size_t>> cover_guess(const GuideReceiver& r, cons
     next.clear();
     bool cut = false;
     for (auto& P : rest) {
+      if (apart(box_of(P), S.box)) {
+        next.push_back(std::move(P));
+        continue;
+      }
       outside.clear();
       const std::vector<P2> in = split_convex(P, S.ring, outside);
       if (in.size() >= 3 && ring_area2(in) > 0) {
