@@ -57,13 +57,27 @@ std::optional<std::vector<std::size_t>> cover_guess(const GuideReceiver& r, cons
   for (std::size_t o : cands) {
     if (o == r.triangle) continue;
     const Triangle& T = tris[o];
+    // The clips' signs at T's vertices first: a plane with every vertex on its negative side
+    // leaves nothing, one with none there cuts nothing (what each clip would give).
+    bool empty = false, cut = false;
+    auto signs = [&](auto&& g) {
+      int neg = 0;
+      for (const Vec3& q : T) neg += g(q) < 0;
+      empty = empty || neg == 3;
+      cut = cut || (neg > 0 && neg < 3);
+    };
+    signs([&](const Vec3& q) { return sg * dot(N, q - A); });
+    for (std::size_t e = 0; e < side.size() && !empty; ++e) signs([&](const Vec3& q) { return dot(side[e], q - v); });
+    if (empty) continue;
     poly.assign(T.begin(), T.end());
-    clip_half_space(poly, tmp, [&](const Vec3& q) { return sg * dot(N, q - A); });
-    for (const Vec3& m : side) {
-      if (poly.size() < 3) break;
-      clip_half_space(poly, tmp, [&](const Vec3& q) { return dot(m, q - v); });
+    if (cut) {
+      clip_half_space(poly, tmp, [&](const Vec3& q) { return sg * dot(N, q - A); });
+      for (const Vec3& m : side) {
+        if (poly.size() < 3) break;
+        clip_half_space(poly, tmp, [&](const Vec3& q) { return dot(m, q - v); });
+      }
+      if (poly.size() < 3) continue;
     }
-    if (poly.size() < 3) continue;
     std::vector<P2> pts;
     bool ok = true;
     for (const Vec3& q : poly) {
