@@ -29,8 +29,10 @@ std::optional<bool> ExactReference::Impl::hidden_by(const Receiver& r, const Vec
     r.work->candidates += few.size();
   }
   CoverCheck check(r.frame(), r.ring, r.ring_points, v);
-  for (std::size_t o : few)
+  for (std::size_t o : few) {
+    if (check.empty()) return true;  // nothing left: the rest hide nothing more (and cannot give up)
     if (o != r.t && !check.subtract(scene.triangles[o])) return std::nullopt;
+  }
   return check.empty();
 }
 
