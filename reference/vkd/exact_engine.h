@@ -48,11 +48,10 @@ struct Receiver {
   // to the ring by the exact Boolean difference, so the result does not depend on the cover.
   QRing cover;  // ccw, projection coordinates
   std::vector<Q3> cover3;
-  Q3 cover_centroid;
   std::vector<Vec3> ring_points;  // when the ring is the whole scene triangle: its vertices, in ring order
   std::vector<Halfspace> base;  // the receiver plane's half-spaces N . (q - A) >= 0 and <= 0
   std::array<double, 3> cover_lo, cover_hi;  // bounds of cover3: min of down(), max of up() per axis
-  std::vector<IVU3> cover3_iv;  // cover3 and its centroid as intervals (the pyramid's planes)
+  std::vector<IVU3> cover3_iv;  // cover3 and its centroid (the average of its points) as intervals (the pyramid's planes)
   IVU3 cover_centroid_iv;
   std::vector<std::array<IVU, 2>> cover_iv;  // the cover as intervals (the passes' filters)
   GuideReceiver guide;  // the receiver rounded to double, for the guide of each pass (cover_guess.h)
@@ -127,9 +126,10 @@ struct ExactReference::Impl {
                                             const Vec3& vd, const std::vector<std::size_t>* from = nullptr) const;
 
   // The side planes of the pyramid conv(v, P) over a convex polygon P of the receiver plane (its
-  // 3-D points, their intervals, its centroid c and c's intervals): one plane through v per edge,
-  // oriented to hold c (decided in intervals, else exactly).
-  std::vector<Halfspace> pyramid_sides(const std::vector<Q3>& P, const std::vector<IVU3>& Pi, const Q3& c, const IVU3& ci,
+  // 3-D points, their intervals, and intervals ci that hold its centroid c, the average of its
+  // points): one plane through v per edge, oriented to hold c (decided in intervals, else exactly:
+  // c is computed only then).
+  std::vector<Halfspace> pyramid_sides(const std::vector<Q3>& P, const std::vector<IVU3>& Pi, const IVU3& ci,
                                        const Vec3& vd) const;
 
   // A box that holds conv(v, P) (outward-rounded bounds of v and of P's points).

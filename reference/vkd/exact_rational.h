@@ -54,6 +54,17 @@ auto iv_x(const P& p) -> decltype(p.x()) { return p.x(); }
 template <class P>
 auto iv_y(const P& p) -> decltype(p.y()) { return p.y(); }
 
+// Intervals that hold the average of the points that the intervals P hold (in any rounding mode:
+// it sets its own).
+inline IVU3 centroid_iv(const std::vector<IVU3>& P) {
+  CGAL::Protect_FPU_rounding<true> upward;
+  IVU3 c{IVU(0), IVU(0), IVU(0)};
+  for (const IVU3& p : P)
+    for (int m = 0; m < 3; ++m) c[m] += p[m];
+  for (int m = 0; m < 3; ++m) c[m] /= IVU(double(P.size()));
+  return c;
+}
+
 // Twice the signed area of the triangle (a, b, c) of interval points, certified (positive: c lies
 // on the left of a -> b); only inside a CGAL::Protect_FPU_rounding<true> scope. A filter: where
 // its sign is not certain, the caller decides on the exact points.

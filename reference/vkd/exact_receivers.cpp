@@ -65,18 +65,12 @@ std::vector<Receiver> ExactReference::Impl::receivers(const Q3& lo, const Q3& hi
       r.cover = tri_ring;
       r.cover3 = {tr[0], swapped ? tr[2] : tr[1], swapped ? tr[1] : tr[2]};
       r.ring_points = {td[0], swapped ? td[2] : td[1], swapped ? td[1] : td[2]};
-      r.cover_centroid = {0, 0, 0};
-      for (const Q3& P : r.cover3)
-        for (int m = 0; m < 3; ++m) r.cover_centroid[m] += P[m];
-      for (int m = 0; m < 3; ++m) r.cover_centroid[m] /= 3;
       g.ring3 = r.ring_points;
     } else {
       Q a0 = std::max(lo[f.i], std::min({tri_ring[0][0], tri_ring[1][0], tri_ring[2][0]}));
       Q a1 = std::min(hi[f.i], std::max({tri_ring[0][0], tri_ring[1][0], tri_ring[2][0]}));
       Q b0 = std::max(lo[f.j], std::min({tri_ring[0][1], tri_ring[1][1], tri_ring[2][1]}));
       Q b1 = std::min(hi[f.j], std::max({tri_ring[0][1], tri_ring[1][1], tri_ring[2][1]}));
-      // The lift is affine: the centroid of the lifted corners is the lift of the rectangle's centre.
-      r.cover_centroid = f.lift({(a0 + a1) / 2, (b0 + b1) / 2});
       r.cover = {{a0, b0}, {a1, b0}, {a1, b1}, {a0, b1}};
       for (const auto& p : r.cover) r.cover3.push_back(f.lift(p));
       // The guide's ring in 3-D: lifted in double (a hint, cover_guess.h).
@@ -94,7 +88,7 @@ std::vector<Receiver> ExactReference::Impl::receivers(const Q3& lo, const Q3& hi
     for (int m = 0; m < 3; ++m) r.cover_lo[m] = HUGE_VAL, r.cover_hi[m] = -HUGE_VAL;
     for (const Q3& P : r.cover3)
       for (int m = 0; m < 3; ++m) r.cover_lo[m] = std::min(r.cover_lo[m], down(P[m])), r.cover_hi[m] = std::max(r.cover_hi[m], up(P[m]));
-    for (int m = 0; m < 3; ++m) r.cover_centroid_iv[m] = ivu(r.cover_centroid[m]);
+    r.cover_centroid_iv = centroid_iv(r.cover3_iv);
     r.base.reserve(2);
     r.base.emplace_back(f.N, f.A);
     r.base.emplace_back(Q3{-f.N[0], -f.N[1], -f.N[2]}, f.A);

@@ -88,7 +88,7 @@ std::vector<std::size_t> ExactReference::Impl::block_candidates(const std::vecto
 }
 
 std::vector<Halfspace> ExactReference::Impl::pyramid_sides(const std::vector<Q3>& P, const std::vector<IVU3>& Pi,
-                                                           const Q3& c, const IVU3& ci, const Vec3& vd) const {
+                                                           const IVU3& ci, const Vec3& vd) const {
   std::vector<Halfspace> planes;
   const std::size_t n = P.size();
   planes.reserve(n);
@@ -102,8 +102,16 @@ std::vector<Halfspace> ExactReference::Impl::pyramid_sides(const std::vector<Q3>
       centroid_side[e] = g.inf() > 0 ? 1 : g.sup() < 0 ? -1 : 0;
     }
   }
-  for (std::size_t e = 0; e < n; ++e)
-    if (centroid_side[e] < 0 || (centroid_side[e] == 0 && planes[e].eval(c) < 0)) planes[e].flip();
+  std::optional<Q3> c;  // the exact centroid, where the intervals do not decide (almost never)
+  for (std::size_t e = 0; e < n; ++e) {
+    if (centroid_side[e] == 0 && !c) {
+      c = Q3{0, 0, 0};
+      for (const Q3& p : P)
+        for (int m = 0; m < 3; ++m) (*c)[m] += p[m];
+      for (int m = 0; m < 3; ++m) (*c)[m] /= Q(long(n));
+    }
+    if (centroid_side[e] < 0 || (centroid_side[e] == 0 && planes[e].eval(*c) < 0)) planes[e].flip();
+  }
   return planes;
 }
 
@@ -132,15 +140,12 @@ void ExactReference::Impl::drop_outside_within(const Receiver& r, const Vec3& vd
   // W's corners (the intervals' lower ends suffice: W's vertices are single doubles) in 3-D.
   std::vector<Q3> w3;
   std::vector<IVU3> w3i;
-  Q3 c{0, 0, 0};
   for (const IV2& p : within) {
     const Q3 P = r.frame().lift(QP2{Q(p[0].inf()), Q(p[1].inf())});
-    for (int m = 0; m < 3; ++m) c[m] += P[m];
     w3.push_back(P);
     w3i.push_back({ivu(P[0]), ivu(P[1]), ivu(P[2])});
   }
-  for (int m = 0; m < 3; ++m) c[m] /= Q(long(w3.size()));
-  const std::vector<Halfspace> planes = pyramid_sides(w3, w3i, c, {ivu(c[0]), ivu(c[1]), ivu(c[2])}, vd);
+  const std::vector<Halfspace> planes = pyramid_sides(w3, w3i, centroid_iv(w3i), vd);
   std::vector<const Halfspace*> all{&base};
   for (const auto& h : planes) all.push_back(&h);
   const CGAL::Bbox_3 region = pyramid_box(w3, q3(vd));
@@ -178,7 +183,7 @@ ShadowSet ExactReference::Impl::shadows(const Receiver& r, const Vec3& vd, const
   }
   // Pyramid conv(v, cover): the receiver plane (v's side) and one plane through v per edge,
   // oriented to hold the cover's centroid (decided in intervals, else exactly).
-  const std::vector<Halfspace> planes = pyramid_sides(r.cover3, r.cover3_iv, r.cover_centroid, r.cover_centroid_iv, vd);
+  const std::vector<Halfspace> planes = pyramid_sides(r.cover3, r.cover3_iv, r.cover_centroid_iv, vd);
   const Halfspace& base = r.base[sside > 0 ? 0 : 1];
   // Conservative candidates: triangles whose boxes meet the pyramid's bounding box.
   const CGAL::Bbox_3 region = pyramid_box(r, v);
