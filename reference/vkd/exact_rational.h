@@ -167,51 +167,13 @@ inline double upper_bound_on_box(const Halfspace& h, const CGAL::Bbox_3& b) {
   return sum + (16 * 0x1p-53 * mag + h.slack + 1e-300);
 }
 
-// Clips a convex 3-D polygon by f >= 0 (Sutherland-Hodgman, exact). An interval filter first
-// settles the common cases where every vertex is certainly inside or certainly outside.
-inline std::vector<Q3> clip3(const std::vector<Q3>& poly, const Halfspace& h) {
-  std::vector<Q3> out;
-  const std::size_t n = poly.size();
-  if (n == 0) return out;
-  bool all_in = true, all_out = true;
-  std::vector<IVU3> pi;
-  pi.reserve(n);
-  for (const auto& p : poly) pi.push_back({ivu(p[0]), ivu(p[1]), ivu(p[2])});
-  {
-    CGAL::Protect_FPU_rounding<true> upward;  // for the unprotected intervals (IVU)
-    for (const IVU3& p : pi) {
-      const IVU f = h.niu[0] * (p[0] - h.oiu[0]) + h.niu[1] * (p[1] - h.oiu[1]) + h.niu[2] * (p[2] - h.oiu[2]);
-      all_in = all_in && f.inf() >= 0;
-      all_out = all_out && f.sup() < 0;
-    }
-  }
-  if (all_in) return poly;
-  if (all_out) return out;
-  std::vector<Q> f(n);
-  for (std::size_t i = 0; i < n; ++i) f[i] = h.eval(poly[i]);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::size_t j = (i + 1) % n;
-    if (f[i] >= 0) out.push_back(poly[i]);
-    if ((f[i] > 0 && f[j] < 0) || (f[i] < 0 && f[j] > 0)) {
-      Q t = f[i] / (f[i] - f[j]);
-      Q3 p;
-      for (int m = 0; m < 3; ++m) p[m] = poly[i][m] + t * (poly[j][m] - poly[i][m]);
-      out.push_back(p);
-    }
-  }
-  std::vector<Q3> clean;
-  for (auto& p : out)
-    if (clean.empty() || clean.back() != p) clean.push_back(p);
-  while (clean.size() > 1 && clean.front() == clean.back()) clean.pop_back();
-  return clean;
-}
-
-// Whether clipping the triangle `tri` by f >= 0 for every f of `hs` in turn (clip3) certainly
-// leaves fewer than three vertices, decided in interval arithmetic (a filter: false says nothing).
-// Each step mirrors clip3's: while every vertex's sign is certain (strictly positive, strictly
-// negative), the interval vertices hold clip3's exact vertices one to one, and clip3's result has
-// at most as many (it only drops repeats); any uncertain sign ends the filter. Only inside a
-// CGAL::Protect_FPU_rounding<true> scope.
+// Whether the exact clip of the triangle `tri` by f >= 0 for every f of `hs` in turn
+// (Sutherland-Hodgman: kept vertices, and a cut point for each edge whose ends have opposite
+// strict signs) certainly leaves fewer than three vertices, so that tri meets the intersection of
+// those closed half-spaces in no area; decided in interval arithmetic (a filter: false says
+// nothing). While every vertex's sign is certain (strictly positive, strictly negative), the
+// interval vertices hold the exact clip's vertices one to one (it could only drop repeats); any
+// uncertain sign ends the filter. Only inside a CGAL::Protect_FPU_rounding<true> scope.
 inline bool clip3_certainly_empty(const Triangle& tri, const std::vector<const Halfspace*>& hs) {
   std::vector<IVU3> poly, next;
   poly.reserve(8);
@@ -224,7 +186,7 @@ inline bool clip3_certainly_empty(const Triangle& tri, const std::vector<const H
     for (std::size_t i = 0; i < n; ++i) {
       const IVU3& p = poly[i];
       f[i] = h->niu[0] * (p[0] - h->oiu[0]) + h->niu[1] * (p[1] - h->oiu[1]) + h->niu[2] * (p[2] - h->oiu[2]);
-      if (!(f[i].inf() > 0 || f[i].sup() < 0)) return false;  // uncertain (or zero): clip3 decides
+      if (!(f[i].inf() > 0 || f[i].sup() < 0)) return false;  // uncertain (or zero): the exact clip decides
     }
     next.clear();
     for (std::size_t i = 0; i < n; ++i) {

@@ -354,11 +354,13 @@ ShadowSet ExactReference::Impl::shadows(const Receiver& r, const Vec3& vd, const
       }
     }
     // Not certainly below v's level: the pyramid clip in intervals; most of these occluders pass
-    // by the pyramid, the clip leaves nothing (the exact clip below would leave nothing too, and
-    // an occluder that is in fact below would project to a shadow without area on the cover).
+    // by the pyramid, the clip leaves nothing: the occluder meets the closed pyramid over the
+    // cover (on v's side of the plane) in no area, so what it hides within the cover has none
+    // (the region below would have no area, and an occluder that is in fact below would project
+    // to a shadow without area on the cover).
     if (r.filters && !certain_below) {
       CGAL::Protect_FPU_rounding<true> upward;
-      if (clip3_certainly_empty(od, all_planes)) continue;  // all_planes: base, then the sides, as clip3 below
+      if (clip3_certainly_empty(od, all_planes)) continue;  // all_planes: base, then the sides
     }
     live.push_back({o, {os[0], os[1], os[2]}, certain_below, misses_within});
   }
@@ -450,21 +452,41 @@ ShadowSet ExactReference::Impl::shadows(const Receiver& r, const Vec3& vd, const
         }
       }
     } else {
-      // Crosses v's level: clip by the pyramid in 3-D (exact rationals), then project.
-      QTri ot = qtri(o);
-      std::vector<Q3> p3 = {ot[0], ot[1], ot[2]};
-      p3 = clip3(p3, base);
-      for (const auto& h : planes) {
-        if (p3.size() < 3) break;
-        p3 = clip3(p3, h);
+      // Crosses v's level (a part of it does not project forward from v). What it hides on the
+      // receiver's plane is, up to its boundary, the intersection of four half-planes: the traces
+      // of the three planes through v and an edge (the side of the third vertex: together, the
+      // cone from v over the occluder) and the trace of its plane (the side away from v), wherever
+      // the occluder lies (cover_check.h's geometry). That region within the cover, in exact
+      // rationals: the cover clipped by the four traces (the same region, hence the same exact
+      // vertices, as the projection of the occluder clipped by the pyramid over the cover, and
+      // much shorter numbers on the way).
+      const QTri ot = qtri(o);
+      const PlaneFrame<Q>& f = r.frame();
+      // The trace of the plane n . (p - q) = 0, times `sign`: (n_i + n_k alpha) p_i + (n_j + n_k
+      // beta) p_j + (n_k gamma - n . q) on the receiver's plane p_k = alpha p_i + beta p_j + gamma.
+      auto trace = [&](const Q3& n, const Q3& q, int sign) {
+        const Q d = -(n[0] * q[0] + n[1] * q[1] + n[2] * q[2]);
+        std::array<Q, 3> l{Q(n[std::size_t(f.i)] + n[std::size_t(f.k)] * f.alpha), Q(n[std::size_t(f.j)] + n[std::size_t(f.k)] * f.beta),
+                           Q(n[std::size_t(f.k)] * f.gamma + d)};
+        if (sign < 0)
+          for (Q& c : l) c = -c;
+        return l;
+      };
+      std::vector<QP2> region = r.cover;
+      for (int k = 0; k < 4 && region.size() >= 3; ++k) {
+        std::array<Q, 3> l;
+        if (k < 3) {  // through v and edge (k, k + 1), the third vertex on the kept side
+          const Q3 a = sub3(ot[std::size_t(k)], v), b = sub3(ot[std::size_t((k + 1) % 3)], v);
+          const Q3 n = cross3(a, b);
+          l = trace(n, v, sgn(dot3(n, sub3(ot[std::size_t((k + 2) % 3)], v))));
+        } else {  // its plane, the side away from v
+          const Q3 n = cross3(sub3(ot[1], ot[0]), sub3(ot[2], ot[0]));
+          l = trace(n, ot[0], -sgn(dot3(n, sub3(v, ot[0]))));
+        }
+        region = clip_halfplane(region, l);
       }
-      if (p3.size() < 3) continue;
-      // Inside the pyramid s(q) lies between 0 and s(v) and equals s(v) only at v, which is
-      // not on the occluder (its plane does not contain v): the division is safe.
-      for (const auto& q : p3) {
-        const Q ratio = sv / (sv - r.frame().side(q));
-        poly.push_back(out.exact_point({v[fi] + (q[fi] - v[fi]) * ratio, v[fj] + (q[fj] - v[fj]) * ratio}));
-      }
+      if (region.size() < 3) continue;
+      for (const QP2& q : region) poly.push_back(out.exact_point(q));
     }
     // Drop repeated ids, then the orientation (exact sign of the area).
     std::vector<int> ids;

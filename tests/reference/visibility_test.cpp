@@ -161,3 +161,39 @@ TEST_CASE("statistical cross-check against brute force on a random scene", "[vis
   CAPTURE(bf.ancestors[0], bf.ancestors_se[0], r.ancestors[0].factor.to_double());
   REQUIRE(std::fabs(vkd::test::zscore(bf.ancestors[0], bf.ancestors_se[0], r.ancestors[0].factor.to_double())) < 4);
 }
+
+// Occluders that rise above the viewpoints' levels (over the floor, the receiver): part of each
+// does not project forward from the viewpoint, and the engine takes what it hides as the cover
+// clipped by four half-planes (receiver_shadows.cpp) instead of a projection. Checked against
+// brute force (exact point-to-point segment tests on uniform samples) on three random scenes:
+// 6 z-tests (observer and ancestor), Sidak at family-wise alpha = 1e-4: 1.67e-5 each, |z| < 4.31.
+TEST_CASE("occluders that rise above the viewpoints: statistical cross-check against brute force",
+          "[visibility][statistical]") {
+  const KernelBox k{{0.5, 0.5, 0.5}};
+  const Vec3 x{0, 0, 0};
+  for (std::uint64_t seed : {11u, 12u, 13u}) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> U(-1, 1), Z(0.8, 2.0);
+    std::vector<Triangle> tris = rect_z(-3, 3, -3, 3, 0);
+    for (int t = 0; t < 4; ++t) {  // between the box and the observer (x < 0) or the ancestor (x > 0)
+      const double xw = (t % 2 ? 0.55 : -0.55) + 0.1 * U(rng), y0 = 0.7 * U(rng) - 0.3, y1 = y0 + 0.2 + 0.1 * (U(rng) + 1);
+      // a slanted quad (two triangles), its foot near the floor, its top above both viewpoints
+      // (z 0.6 and 0.5)
+      const Vec3 p0{xw + 0.1 * U(rng), y0, 0.05 * (U(rng) + 1)}, p1{xw + 0.1 * U(rng), y1, 0.05 * (U(rng) + 1)};
+      const Vec3 p2{xw + 0.3 * U(rng), y1, Z(rng)}, p3{xw + 0.3 * U(rng), y0, Z(rng)};
+      tris.push_back({p0, p1, p2});
+      tris.push_back({p0, p2, p3});
+    }
+    Scene s = soup(tris);
+    ExactReference ref(s);
+    const Vec3 y{-1.0 + 0.1 * U(rng), 0.3 * U(rng), 0.6}, a{1.0 + 0.1 * U(rng), 0.3 * U(rng), 0.5};
+    auto r = ref.query(k, x, y, {a}, {});
+    CAPTURE(seed, r.full.factor.to_double(), r.observer->factor.to_double(), r.ancestors[0].factor.to_double());
+    REQUIRE(r.observer->factor.to_double() < r.full.factor.to_double() * 0.9);  // occlusion present
+    REQUIRE(r.ancestors[0].factor.to_double() < r.observer->factor.to_double());
+    auto bf = vkd::test::brute_force(ref, k, x, y, {a}, 20000, seed);
+    CAPTURE(bf.observer, bf.observer_se, bf.ancestors[0], bf.ancestors_se[0]);
+    REQUIRE(std::fabs(vkd::test::zscore(bf.observer, bf.observer_se, r.observer->factor.to_double())) < 4.31);
+    REQUIRE(std::fabs(vkd::test::zscore(bf.ancestors[0], bf.ancestors_se[0], r.ancestors[0].factor.to_double())) < 4.31);
+  }
+}
