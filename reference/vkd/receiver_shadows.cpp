@@ -460,30 +460,63 @@ ShadowSet ExactReference::Impl::shadows(const Receiver& r, const Vec3& vd, const
       // rationals: the cover clipped by the four traces (the same region, hence the same exact
       // vertices, as the projection of the occluder clipped by the pyramid over the cover, and
       // much shorter numbers on the way).
-      const QTri ot = qtri(o);
+      // Each trace's sign at the region's vertices in interval arithmetic first: all certainly
+      // >= 0 keeps the region, all certainly < 0 empties it (what the exact clip gives); the
+      // exact coefficients and clip only where the intervals leave a vertex undecided.
       const PlaneFrame<Q>& f = r.frame();
-      // The trace of the plane n . (p - q) = 0, times `sign`: (n_i + n_k alpha) p_i + (n_j + n_k
-      // beta) p_j + (n_k gamma - n . q) on the receiver's plane p_k = alpha p_i + beta p_j + gamma.
-      auto trace = [&](const Q3& n, const Q3& q, int sign) {
-        const Q d = -(n[0] * q[0] + n[1] * q[1] + n[2] * q[2]);
+      // The plane n . (p - q) = 0 of the four (its points p, q, r: n = (q - p) x (r - p) through p,
+      // the side of s kept), and its trace on the receiver's plane p_k = alpha p_i + beta p_j +
+      // gamma: (n_i + n_k alpha) p_i + (n_j + n_k beta) p_j + (n_k gamma - n . p).
+      struct Plane {
+        const Vec3 *p, *q, *r, *s;
+      };
+      const Plane four[4] = {{&vd, &od[0], &od[1], &od[2]}, {&vd, &od[1], &od[2], &od[0]}, {&vd, &od[2], &od[0], &od[1]},
+                             {&od[0], &od[1], &od[2], &vd}};  // the last: its plane, v on the side dropped
+      IVU ali, bei, gai;
+      {
+        CGAL::Protect_FPU_rounding<true> upward;
+        ali = ivu(f.alpha), bei = ivu(f.beta), gai = ivu(f.gamma);
+      }
+      std::vector<QP2> region = r.cover;
+      std::vector<std::array<IVU, 2>> region_iv = r.cover_iv;
+      for (int k = 0; k < 4 && region.size() >= 3; ++k) {
+        const Plane& P = four[k];
+        int keep = 0;  // the sign of n . (s - p) for the kept side (v's: its opposite), 2 when undecided
+        bool all_in = true, all_out = true;
+        {
+          CGAL::Protect_FPU_rounding<true> upward;
+          const IVU3 p{IVU((*P.p)[0]), IVU((*P.p)[1]), IVU((*P.p)[2])};
+          const IVU3 n = cross3(sub3(IVU3{IVU((*P.q)[0]), IVU((*P.q)[1]), IVU((*P.q)[2])}, p),
+                                sub3(IVU3{IVU((*P.r)[0]), IVU((*P.r)[1]), IVU((*P.r)[2])}, p));
+          const IVU side = dot3(n, sub3(IVU3{IVU((*P.s)[0]), IVU((*P.s)[1]), IVU((*P.s)[2])}, p));
+          keep = side.inf() > 0 ? 1 : side.sup() < 0 ? -1 : 2;
+          if (keep != 2) {
+            if (k == 3) keep = -keep;
+            const IVU sg{double(keep)};
+            const IVU a = sg * (n[std::size_t(f.i)] + n[std::size_t(f.k)] * ali), b = sg * (n[std::size_t(f.j)] + n[std::size_t(f.k)] * bei),
+                      c = sg * (n[std::size_t(f.k)] * gai - dot3(n, p));
+            for (const auto& q : region_iv) {
+              const IVU val = a * q[0] + b * q[1] + c;
+              all_in = all_in && val.inf() >= 0;
+              all_out = all_out && val.sup() < 0;
+            }
+          }
+        }
+        if (keep != 2 && all_in) continue;
+        if (keep != 2 && all_out) {
+          region.clear();
+          break;
+        }
+        const Q3 p = q3(*P.p), n = cross3(sub3(q3(*P.q), p), sub3(q3(*P.r), p));
+        int sign = sgn(dot3(n, sub3(q3(*P.s), p)));
+        if (k == 3) sign = -sign;
         std::array<Q, 3> l{Q(n[std::size_t(f.i)] + n[std::size_t(f.k)] * f.alpha), Q(n[std::size_t(f.j)] + n[std::size_t(f.k)] * f.beta),
-                           Q(n[std::size_t(f.k)] * f.gamma + d)};
+                           Q(n[std::size_t(f.k)] * f.gamma - dot3(n, p))};
         if (sign < 0)
           for (Q& c : l) c = -c;
-        return l;
-      };
-      std::vector<QP2> region = r.cover;
-      for (int k = 0; k < 4 && region.size() >= 3; ++k) {
-        std::array<Q, 3> l;
-        if (k < 3) {  // through v and edge (k, k + 1), the third vertex on the kept side
-          const Q3 a = sub3(ot[std::size_t(k)], v), b = sub3(ot[std::size_t((k + 1) % 3)], v);
-          const Q3 n = cross3(a, b);
-          l = trace(n, v, sgn(dot3(n, sub3(ot[std::size_t((k + 2) % 3)], v))));
-        } else {  // its plane, the side away from v
-          const Q3 n = cross3(sub3(ot[1], ot[0]), sub3(ot[2], ot[0]));
-          l = trace(n, ot[0], -sgn(dot3(n, sub3(v, ot[0]))));
-        }
         region = clip_halfplane(region, l);
+        region_iv.clear();
+        for (const QP2& q : region) region_iv.push_back({ivu(q[0]), ivu(q[1])});
       }
       if (region.size() < 3) continue;
       for (const QP2& q : region) poly.push_back(out.exact_point(q));
