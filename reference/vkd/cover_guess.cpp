@@ -58,7 +58,8 @@ std::optional<std::vector<std::size_t>> cover_guess(const GuideReceiver& r, cons
     if (o == r.triangle) continue;
     const Triangle& T = tris[o];
     // The clips' signs at T's vertices first: a plane with every vertex on its negative side
-    // leaves nothing, one with none there cuts nothing (what each clip would give).
+    // leaves nothing, one with none there cuts nothing (what the clips give, up to their
+    // rounding; the guide decides nothing).
     bool empty = false, cut = false;
     auto signs = [&](auto&& g) {
       int neg = 0;
