@@ -50,7 +50,7 @@ RandomPiece random_piece(std::mt19937_64& g) {
   if (a2 == 0) return {};
   if (a2 < 0) std::reverse(ring.begin(), ring.end());
   auto pf = std::make_shared<const PieceFrame>(f);
-  return {std::make_shared<const ExactPieceGeometry>(ExactPieceGeometry{pf, {ring}}), std::make_shared<const PieceBox>(x, invh)};
+  return {std::make_shared<const ExactPieceGeometry>(ExactPieceGeometry{pf, {ring}, nullptr}), std::make_shared<const PieceBox>(x, invh)};
 }
 
 }  // namespace
