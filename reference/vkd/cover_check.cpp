@@ -125,19 +125,15 @@ struct CoverCheck::Impl {
   }
   int on_plane_line(const Vec3& a, const Vec3& b) { return line_key(kOnPlane, {a, b, Vec3{}}); }
 
-  // The trace of the plane n . p + d = 0 on the receiver's plane (p_k = alpha p_i + beta p_j +
-  // gamma), times `sign`: (n_i + n_k alpha) p_i + (n_j + n_k beta) p_j + (n_k gamma + d).
-  // The trace of the plane through p, q, r (n = (q - p) x (r - p), d = -n . p), times `sign`, as
+  // The trace (plane_trace) of the plane through p, q, r (n = (q - p) x (r - p), d = -n . p), times `sign`, as
   // intervals; the exact coefficients wait until a sign needs them (exact()).
   Line plane_line(const Vec3& p, const Vec3& q, const Vec3& r, int sign) const {
     const IV3 P = iv3(p);
     const IV3 n = cross3(sub3(iv3(q), P), sub3(iv3(r), P));
     const IV d = -dot3(n, P);
     Line L;
-    const IV s{double(sign)};
-    L.a = s * (n[std::size_t(f.i)] + n[std::size_t(f.k)] * alpha);
-    L.b = s * (n[std::size_t(f.j)] + n[std::size_t(f.k)] * beta);
-    L.c = s * (n[std::size_t(f.k)] * gamma + d);
+    const std::array<IV, 3> t = plane_trace(n, d, IV(double(sign)), f.i, f.j, f.k, alpha, beta, gamma);
+    L.a = t[0], L.b = t[1], L.c = t[2];
     L.plane = {p, q, r};
     L.sign = sign;
     return L;
@@ -151,10 +147,8 @@ struct CoverCheck::Impl {
     } else if (!L.q) {
       const Q3 p = q3(L.plane[0]);
       const Q3 n = cross3(sub3(q3(L.plane[1]), p), sub3(q3(L.plane[2]), p));
-      const Q d = -dot3(n, p), s(L.sign);
-      L.q = std::make_unique<std::array<Q, 3>>(std::array<Q, 3>{Q(s * (n[std::size_t(f.i)] + n[std::size_t(f.k)] * f.alpha)),
-                                                               Q(s * (n[std::size_t(f.j)] + n[std::size_t(f.k)] * f.beta)),
-                                                               Q(s * (n[std::size_t(f.k)] * f.gamma + d))});
+      const Q d = -dot3(n, p);
+      L.q = std::make_unique<std::array<Q, 3>>(plane_trace(n, d, Q(L.sign), f.i, f.j, f.k, f.alpha, f.beta, f.gamma));
     }
     return *L.q;
   }

@@ -464,9 +464,8 @@ ShadowSet ExactReference::Impl::shadows(const Receiver& r, const Vec3& vd, const
       // >= 0 keeps the region, all certainly < 0 empties it (what the exact clip gives); the
       // exact coefficients and clip only where the intervals leave a vertex undecided.
       const PlaneFrame<Q>& f = r.frame();
-      // The plane n . (p - q) = 0 of the four (its points p, q, r: n = (q - p) x (r - p) through p,
-      // the side of s kept), and its trace on the receiver's plane p_k = alpha p_i + beta p_j +
-      // gamma: (n_i + n_k alpha) p_i + (n_j + n_k beta) p_j + (n_k gamma - n . p).
+      // The planes of the four (through p, q, r: n = (q - p) x (r - p), d = -n . p; the side of s
+      // kept), traced on the receiver's plane (plane_trace).
       struct Plane {
         const Vec3 *p, *q, *r, *s;
       };
@@ -492,11 +491,9 @@ ShadowSet ExactReference::Impl::shadows(const Receiver& r, const Vec3& vd, const
           keep = side.inf() > 0 ? 1 : side.sup() < 0 ? -1 : 2;
           if (keep != 2) {
             if (k == 3) keep = -keep;
-            const IVU sg{double(keep)};
-            const IVU a = sg * (n[std::size_t(f.i)] + n[std::size_t(f.k)] * ali), b = sg * (n[std::size_t(f.j)] + n[std::size_t(f.k)] * bei),
-                      c = sg * (n[std::size_t(f.k)] * gai - dot3(n, p));
+            const std::array<IVU, 3> l = plane_trace(n, IVU(-dot3(n, p)), IVU(double(keep)), f.i, f.j, f.k, ali, bei, gai);
             for (const auto& q : region_iv) {
-              const IVU val = a * q[0] + b * q[1] + c;
+              const IVU val = l[0] * q[0] + l[1] * q[1] + l[2];
               all_in = all_in && val.inf() >= 0;
               all_out = all_out && val.sup() < 0;
             }
@@ -510,11 +507,7 @@ ShadowSet ExactReference::Impl::shadows(const Receiver& r, const Vec3& vd, const
         const Q3 p = q3(*P.p), n = cross3(sub3(q3(*P.q), p), sub3(q3(*P.r), p));
         int sign = sgn(dot3(n, sub3(q3(*P.s), p)));
         if (k == 3) sign = -sign;
-        std::array<Q, 3> l{Q(n[std::size_t(f.i)] + n[std::size_t(f.k)] * f.alpha), Q(n[std::size_t(f.j)] + n[std::size_t(f.k)] * f.beta),
-                           Q(n[std::size_t(f.k)] * f.gamma - dot3(n, p))};
-        if (sign < 0)
-          for (Q& c : l) c = -c;
-        region = clip_halfplane(region, l);
+        region = clip_halfplane(region, plane_trace(n, Q(-dot3(n, p)), Q(sign), f.i, f.j, f.k, f.alpha, f.beta, f.gamma));
         region_iv.clear();
         for (const QP2& q : region) region_iv.push_back({ivu(q[0]), ivu(q[1])});
       }

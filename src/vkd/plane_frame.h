@@ -9,6 +9,18 @@
 
 namespace vkd {
 
+/// The trace, on the plane p_k = alpha p_i + beta p_j + gamma (a frame's axes i, j, k, e.g.
+/// PlaneFrame's), of the plane n . p + d = 0 times s: the line a p_i + b p_j + c = 0 with
+/// a = s (n_i + n_k alpha), b = s (n_j + n_k beta), c = s (n_k gamma + d), whose value at a point
+/// of the first plane is s (n . p + d) there. In any number type: exact, or intervals (with
+/// alpha, beta, gamma given as intervals that hold the frame's).
+template <class U>
+std::array<U, 3> plane_trace(const std::array<U, 3>& n, const U& d, const U& s, int i, int j, int k, const U& alpha,
+                             const U& beta, const U& gamma) {
+  const auto I = std::size_t(i), J = std::size_t(j), K = std::size_t(k);
+  return {U(s * (n[I] + n[K] * alpha)), U(s * (n[J] + n[K] * beta)), U(s * (n[K] * gamma + d))};
+}
+
 /// The plane of a non-degenerate triangle ABC, with N = (B-A) x (C-A). Points of the plane are
 /// written by their coordinates along axes i = (k+1)%3 and j = (k+2)%3, where k is the axis of the
 /// largest |N_k|; the k-coordinate is lifted back from the plane equation. The map is an affine
