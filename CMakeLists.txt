@@ -170,6 +170,7 @@ add_executable(vkd_tests
   tests/reference/winding_arrangement_test.cpp
   tests/reference/line_plane_test.cpp
   tests/reference/exact_frame_test.cpp
+  tests/reference/candidate_traversal_test.cpp
   tests/src/io/vtk_domains_test.cpp
   tests/fast/estimator_test.cpp
   tests/fast/shadow_regions_test.cpp

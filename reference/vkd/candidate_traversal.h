@@ -5,6 +5,8 @@
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "vkd/exact_rational.h"
@@ -24,6 +26,56 @@ inline bool box_may_meet(const std::vector<const Halfspace*>& planes, const CGAL
     if (upper_bound_on_box(*h, b) < 0) return false;
   return true;
 }
+
+// upper_bound_on_box(h, b) for every box b inside g, at most: the same rounded sum at g's corner
+// (round-to-nearest sums and products are monotone, and g's corner is at least b's along n~) and a
+// magnitude with max(|g.min_m|, |g.max_m|) >= |b's corner_m|. So a negative value here means a
+// negative upper_bound_on_box for every box inside g (the same decision, not a looser one).
+inline double upper_bound_on_boxes_in(const Halfspace& h, const CGAL::Bbox_3& g) {
+  double sum = 0, mag = 0;
+  for (int m = 0; m < 3; ++m) {
+    const double c = h.nd[m] >= 0 ? g.max(m) : g.min(m);
+    sum += h.nd[m] * (c - h.od[m]);
+    mag += std::fabs(h.nd[m]) * (std::max(std::fabs(g.min(m)), std::fabs(g.max(m))) + std::fabs(h.od[m]));
+  }
+  return sum + (16 * 0x1p-53 * mag + h.slack + 1e-300);
+}
+
+/// The candidates of a block of passes (sorted triangle ids, each once) and the boxes of
+/// consecutive groups of them: groups[g] holds the boxes of ids[g kGroup, (g + 1) kGroup). A pass
+/// filters the pool by box_may_meet; a group that certainly misses (the region, or one plane by
+/// upper_bound_on_boxes_in) is skipped whole, which box_may_meet would have decided the same way
+/// for each of its members: the kept ids are the same, in the same order.
+struct CandidatePool {
+  static constexpr std::size_t kGroup = 8;
+  std::vector<std::size_t> ids;
+  std::vector<CGAL::Bbox_3> groups;
+  CandidatePool(std::vector<std::size_t> ids_, const std::vector<CGAL::Bbox_3>& boxes) : ids(std::move(ids_)) {
+    groups.reserve((ids.size() + kGroup - 1) / kGroup);
+    for (std::size_t g = 0; g < ids.size(); g += kGroup) {
+      CGAL::Bbox_3 b = boxes[ids[g]];
+      for (std::size_t i = g + 1; i < std::min(ids.size(), g + kGroup); ++i) b += boxes[ids[i]];
+      groups.push_back(b);
+    }
+  }
+  /// Appends to out the ids whose boxes (boxes[id]) may meet the polytope `planes` within `region`.
+  void filter(const std::vector<const Halfspace*>& planes, const CGAL::Bbox_3& region, const std::vector<CGAL::Bbox_3>& boxes,
+              std::vector<std::size_t>& out) const {
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      const CGAL::Bbox_3& gb = groups[g];
+      if (!CGAL::do_overlap(region, gb)) continue;
+      bool misses = false;
+      for (const Halfspace* h : planes)
+        if (upper_bound_on_boxes_in(*h, gb) < 0) {
+          misses = true;
+          break;
+        }
+      if (misses) continue;
+      for (std::size_t i = g * kGroup; i < std::min(ids.size(), (g + 1) * kGroup); ++i)
+        if (box_may_meet(planes, region, boxes[ids[i]])) out.push_back(ids[i]);
+    }
+  }
+};
 
 // AABB-tree traversal that lists the primitives in nodes meeting a convex polytope (given by
 // half-spaces f >= 0) and a bounding box: nodes certainly outside one half-space are pruned, and

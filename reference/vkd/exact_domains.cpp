@@ -197,7 +197,7 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
       std::size_t begin, end;
       const Vec3& v;
       std::vector<std::size_t> carry;
-      std::optional<std::vector<std::size_t>> pool;
+      std::optional<CandidatePool> pool;
     };
     // With three blocks or more, one traversal of the scene's tree finds the candidates of all
     // receivers from the viewpoint, and each block filters those (the pixel and centroid sets:
@@ -205,7 +205,7 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
     // misses conv(v, B) for the box B of all receivers, hence of any block's: it casts nothing.
     const std::size_t nb = (nr + kCarryBlock - 1) / kCarryBlock;
     const bool one_pool = nb >= 3;
-    std::vector<std::size_t> query_pool;
+    std::optional<CandidatePool> query_pool;
     auto blocks = [&](const Vec3& v, auto&& body) {
       if (one_pool) query_pool = impl_->block_candidates(rs, 0, nr, v);
       tbb::parallel_for(std::size_t(0), nb, [&](std::size_t b) {
@@ -217,7 +217,7 @@ ExactQueryResult ExactReference::query(const KernelBox& k, const Vec3& xd, const
       // A block of one receiver (a query with one) shares nothing: the pass's own traversal, pruned
       // by its own pyramid, is cheaper than the block's followed by the pass's filter.
       if (blk.end - blk.begin == 1) return impl_->shadows(rs[i], blk.v, nullptr, &blk.carry, nullptr, within);
-      if (!blk.pool) blk.pool = impl_->block_candidates(rs, blk.begin, blk.end, blk.v, one_pool ? &query_pool : nullptr);
+      if (!blk.pool) blk.pool = impl_->block_candidates(rs, blk.begin, blk.end, blk.v, one_pool ? &*query_pool : nullptr);
       return impl_->shadows(rs[i], blk.v, nullptr, &blk.carry, &*blk.pool, within);
     };
     blocks(y, [&](std::size_t i, Block& blk) {

@@ -122,8 +122,8 @@ struct ExactReference::Impl {
   // test), in place of its own traversal of the scene's tree.
   // `from`: a pool that holds every triangle whose box may meet conv(vd, B) (the candidates of a
   // larger block, B inside its box): filtered by the same test instead of traversing the tree.
-  std::vector<std::size_t> block_candidates(const std::vector<Receiver>& rs, std::size_t b, std::size_t e,
-                                            const Vec3& vd, const std::vector<std::size_t>* from = nullptr) const;
+  CandidatePool block_candidates(const std::vector<Receiver>& rs, std::size_t b, std::size_t e, const Vec3& vd,
+                                 const CandidatePool* from = nullptr) const;
 
   // The side planes of the pyramid conv(v, P) over a convex polygon P of the receiver plane (its
   // 3-D points, their intervals, and intervals ci that hold its centroid c, the average of its
@@ -158,7 +158,7 @@ struct ExactReference::Impl {
   // filter): it goes to out.dropped unprojected, and the guide does not see the former; or, once
   // projected, its shadow does: left out, with out.any set (it overlaps the cover).
   ShadowSet shadows(const Receiver& r, const Vec3& vd, const std::vector<std::size_t>* only = nullptr,
-                    std::vector<std::size_t>* carry = nullptr, const std::vector<std::size_t>* pool = nullptr,
+                    std::vector<std::size_t>* carry = nullptr, const CandidatePool* pool = nullptr,
                     const std::vector<IV2>* within = nullptr) const;
 
   // --- receiver_split.cpp

@@ -36,9 +36,8 @@ std::optional<bool> ExactReference::Impl::hidden_by(const Receiver& r, const Vec
   return check.empty();
 }
 
-std::vector<std::size_t> ExactReference::Impl::block_candidates(const std::vector<Receiver>& rs, std::size_t b,
-                                                                std::size_t e, const Vec3& vd,
-                                                                const std::vector<std::size_t>* from) const {
+CandidatePool ExactReference::Impl::block_candidates(const std::vector<Receiver>& rs, std::size_t b, std::size_t e,
+                                                    const Vec3& vd, const CandidatePool* from) const {
   double lo[3], hi[3];
   for (int m = 0; m < 3; ++m) lo[m] = HUGE_VAL, hi[m] = -HUGE_VAL;
   for (std::size_t i = b; i < e; ++i)
@@ -77,14 +76,13 @@ std::vector<std::size_t> ExactReference::Impl::block_candidates(const std::vecto
   const CGAL::Bbox_3 region(std::min(lo[0], vd[0]), std::min(lo[1], vd[1]), std::min(lo[2], vd[2]), std::max(hi[0], vd[0]),
                             std::max(hi[1], vd[1]), std::max(hi[2], vd[2]));
   if (from) {  // the traversal's own test on each triangle of the larger pool, in its order (sorted)
-    for (std::size_t t : *from)
-      if (box_may_meet(planes, region, boxes[t])) out.push_back(t);
-    return out;
+    from->filter(planes, region, boxes, out);
+  } else {
+    PolytopeTraversal<Primitive, TriIt> trav{planes, region, tris.begin(), out};
+    tree.traversal(PolytopeQuery{}, trav);
+    std::sort(out.begin(), out.end());
   }
-  PolytopeTraversal<Primitive, TriIt> trav{planes, region, tris.begin(), out};
-  tree.traversal(PolytopeQuery{}, trav);
-  std::sort(out.begin(), out.end());
-  return out;
+  return CandidatePool(std::move(out), boxes);
 }
 
 std::vector<Halfspace> ExactReference::Impl::pyramid_sides(const std::vector<Q3>& P, const std::vector<IVU3>& Pi,
@@ -158,7 +156,7 @@ void ExactReference::Impl::drop_outside_within(const Receiver& r, const Vec3& vd
 }
 
 ShadowSet ExactReference::Impl::shadows(const Receiver& r, const Vec3& vd, const std::vector<std::size_t>* only,
-                                        std::vector<std::size_t>* carry, const std::vector<std::size_t>* pool,
+                                        std::vector<std::size_t>* carry, const CandidatePool* pool,
                                         const std::vector<IV2>* within) const {
   ShadowSet out;
   const Q3 v = q3(vd);
@@ -196,8 +194,7 @@ ShadowSet ExactReference::Impl::shadows(const Receiver& r, const Vec3& vd, const
   if (only) {
     cands = *only;
   } else if (pool && r.filters) {
-    for (std::size_t o : *pool)
-      if (box_may_meet(all_planes, region, boxes[o])) cands.push_back(o);
+    pool->filter(all_planes, region, boxes, cands);
   } else {
     PolytopeTraversal<Primitive, TriIt> trav{all_planes, region, tris.begin(), cands};
     tree.traversal(PolytopeQuery{}, trav);
