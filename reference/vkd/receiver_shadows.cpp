@@ -163,12 +163,13 @@ ShadowSet ExactReference::Impl::shadows(const Receiver& r, const Vec3& vd, const
   const IK::Point_3 vk(vd[0], vd[1], vd[2]);
   const IK::Triangle_3& RT = tris[r.t];
   const CGAL::Orientation vside = CGAL::orientation(RT[0], RT[1], RT[2], vk);
-  const Q sv = r.frame().side(v);
-  if (sv == 0) {  // the viewpoint is in the receiver's plane: seen edge-on, nothing visible
+  // v's side of the receiver plane, s(v) = N . (v - A) with N = (t1 - t0) x (t2 - t0) and A = t0
+  // (exact_frame): the sign of det(t1 - t0, t2 - t0, v - t0), CGAL's exact orientation of v.
+  if (vside == CGAL::COPLANAR) {  // the viewpoint is in the receiver's plane: seen edge-on, nothing visible
     out.hides_all = true;
     return out;
   }
-  const int sside = sgn(sv);
+  const int sside = int(vside);
   if (carry && !carry->empty() && r.filters) {
     // Not tried when a segment from v plainly passes the carried occluders to a point of the
     // receiver (sees_some_point, a hint): they cannot hide all of it then.
