@@ -17,6 +17,7 @@
 
 #include "vkd/exact_piece.h"  // DDInterval, dd_interval
 #include "vkd/polygon_integral.h"
+#include "vkd/rational_interval.h"
 
 namespace vkd::exact_detail {
 
@@ -123,10 +124,17 @@ inline QP2 exact_of(const EP2& p) {
 /// A point whose exact value is known: one lazy representation holding it (and its intervals, as
 /// CGAL converts it), rather than a point built from two lazy coordinates, whose first exact
 /// evaluation would cost three call_once (three futex system calls) for what is known already.
+/// Its intervals are rational_interval's (the point itself for a double, else one ulp around the
+/// truncated double), not CGAL's conversion by MPFR (1.5% of a query's time): filters only.
 inline EP2 known_point(const QP2& p) {
-  return EP2(EP2::Rep(cgal::ExactKernel::Exact_kernel::Point_2(p[0], p[1])));
+  using Rep0 = CGAL::Lazy_rep_0<RecipePointRep::AT, RecipePointRep::ET, cgal::ExactKernel::E2A>;
+  return EP2(EP2::Rep(new Rep0(RecipePointRep::AT(rational_interval(p[0]), rational_interval(p[1])),
+                               RecipePointRep::ET(p[0], p[1]))));
 }
-inline EP2 known_point(double x, double y) { return known_point(QP2{mpq_class(x), mpq_class(y)}); }
+inline EP2 known_point(double x, double y) {
+  using Rep0 = CGAL::Lazy_rep_0<RecipePointRep::AT, RecipePointRep::ET, cgal::ExactKernel::E2A>;
+  return EP2(EP2::Rep(new Rep0(RecipePointRep::AT(IVU(x), IVU(y)), RecipePointRep::ET(mpq_class(x), mpq_class(y)))));
+}
 
 /// The point whose coordinates lie in the intervals x and y (each must hold the exact value)
 /// and whose exact value `compute` gives, when some predicate or integration asks for it.
