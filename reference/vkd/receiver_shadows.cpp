@@ -295,7 +295,11 @@ ShadowSet ExactReference::Impl::shadows(const Receiver& r, const Vec3& vd, const
     if (CGAL::collinear(OT[0], OT[1], OT[2])) continue;                          // no area
     if (CGAL::orientation(OT[0], OT[1], OT[2], vk) == CGAL::COPLANAR) continue;  // meets (v, p) only at v
     CGAL::Orientation os[3];
-    for (int k = 0; k < 3; ++k) os[k] = CGAL::orientation(RT[0], RT[1], RT[2], OT[k]);
+    // A vertex of the receiver's is in its plane: said without the predicate, whose filters cannot
+    // show a determinant with two equal rows zero and fall back to exact arithmetic (a neighbour
+    // of the receiver shares one or two of its vertices).
+    for (int k = 0; k < 3; ++k)
+      os[k] = OT[k] == RT[0] || OT[k] == RT[1] || OT[k] == RT[2] ? CGAL::COPLANAR : CGAL::orientation(RT[0], RT[1], RT[2], OT[k]);
     if (os[0] == CGAL::COPLANAR && os[1] == CGAL::COPLANAR && os[2] == CGAL::COPLANAR) continue;  // coplanar with the receiver
     // No vertex strictly on v's side: the occluder lies in the closed half-space behind the
     // plane, and its part in front is empty (at most an edge or a vertex on the plane).
