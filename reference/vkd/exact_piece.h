@@ -46,7 +46,11 @@ struct PieceFrame {
   explicit PieceFrame(PlaneFrame<mpq_class> f)
       : frame(std::move(f)), alpha_dd(dd_interval(frame.alpha)), beta_dd(dd_interval(frame.beta)),
         gamma_dd(dd_interval(frame.gamma)), inv_nk(1 / abs(frame.N[frame.k])),
-        kernel_coef(inv_nk * kernel_constant<mpq_class>()), norm(reduced_norm(frame.N.data())) {}
+        kernel_coef(inv_nk * kernel_27_64()), norm(reduced_norm(frame.N.data())) {}
+  static const mpq_class& kernel_27_64() {  // kernel_constant, made once
+    static const mpq_class c = kernel_constant<mpq_class>();
+    return c;
+  }
   // (inv_nk is exact_area_element's coefficient and kernel_coef finish_piece's factor for a
   // kernel integral of 1, without their copies of N.)
 };

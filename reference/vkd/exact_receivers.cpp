@@ -43,7 +43,7 @@ std::vector<Receiver> ExactReference::Impl::receivers(const Q3& lo, const Q3& hi
     PlaneFrame<Q> f;
     if (!exact_frame(td, f)) continue;  // degenerate triangle: zero area
     QTri tr = qtri(t);
-    const QRing tri_ring = f.ccw_ring(tr);
+    QRing tri_ring = f.ccw_ring(tr);
     // A triangle inside the closed box is its own clipped ring: the six half-planes keep every
     // vertex and cut nothing, and a non-degenerate triangle has no repeated or collinear vertex
     // in its frame (the projection along the largest |N_k| is a bijection of its plane).
@@ -56,16 +56,30 @@ std::vector<Receiver> ExactReference::Impl::receivers(const Q3& lo, const Q3& hi
       keeps[m][1] = below_hi(td[0], m) && below_hi(td[1], m) && below_hi(td[2], m);
       whole = whole && keeps[m][0] && keeps[m][1];
     }
-    QRing ring = whole ? tri_ring : simplify_ring(f.clip_to_box(tri_ring, lo, hi, keeps));
-    if (ring.empty() || (!whole && ring_area2(ring) == 0)) continue;
+    QRing ring = whole ? QRing{} : simplify_ring(f.clip_to_box(tri_ring, lo, hi, keeps));
+    if (!whole && (ring.empty() || ring_area2(ring) == 0)) continue;
     // (!whole: some vertex lies outside the box, so the clipped ring is not the triangle's.)
     GuideReceiver& g = r.guide;
     const bool swapped = f.N[f.k] < 0;  // ccw_ring's order: 0, 2, 1
     if (whole) {  // the lifts of the triangle's own ring are its vertices, in ring order
       r.cover = tri_ring;
-      r.cover3 = {tr[0], swapped ? tr[2] : tr[1], swapped ? tr[1] : tr[2]};
+      ring = std::move(tri_ring);
+      r.cover3.reserve(3);
+      r.cover3.push_back(std::move(tr[0]));
+      r.cover3.push_back(std::move(swapped ? tr[2] : tr[1]));
+      r.cover3.push_back(std::move(swapped ? tr[1] : tr[2]));
       r.ring_points = {td[0], swapped ? td[2] : td[1], swapped ? td[1] : td[2]};
       g.ring3 = r.ring_points;
+      // The cover's intervals and bounds from its double vertices (what ivu, down and up give on
+      // their rationals: the doubles themselves).
+      for (const Vec3& P : r.ring_points) {
+        r.cover_iv.push_back({IVU(P[std::size_t(f.i)]), IVU(P[std::size_t(f.j)])});
+        r.cover3_iv.push_back({IVU(P[0]), IVU(P[1]), IVU(P[2])});
+      }
+      for (int m = 0; m < 3; ++m) {
+        r.cover_lo[m] = std::min({r.ring_points[0][m], r.ring_points[1][m], r.ring_points[2][m]});
+        r.cover_hi[m] = std::max({r.ring_points[0][m], r.ring_points[1][m], r.ring_points[2][m]});
+      }
     } else {
       Q a0 = std::max(lo[f.i], std::min({tri_ring[0][0], tri_ring[1][0], tri_ring[2][0]}));
       Q a1 = std::min(hi[f.i], std::max({tri_ring[0][0], tri_ring[1][0], tri_ring[2][0]}));
@@ -83,11 +97,13 @@ std::vector<Receiver> ExactReference::Impl::receivers(const Q3& lo, const Q3& hi
       }
     }
     r.ring = std::move(ring);
-    for (const auto& p : r.cover) r.cover_iv.push_back({ivu(p[0]), ivu(p[1])});
-    for (const Q3& P : r.cover3) r.cover3_iv.push_back({ivu(P[0]), ivu(P[1]), ivu(P[2])});
-    for (int m = 0; m < 3; ++m) r.cover_lo[m] = HUGE_VAL, r.cover_hi[m] = -HUGE_VAL;
-    for (const Q3& P : r.cover3)
-      for (int m = 0; m < 3; ++m) r.cover_lo[m] = std::min(r.cover_lo[m], down(P[m])), r.cover_hi[m] = std::max(r.cover_hi[m], up(P[m]));
+    if (!whole) {
+      for (const auto& p : r.cover) r.cover_iv.push_back({ivu(p[0]), ivu(p[1])});
+      for (const Q3& P : r.cover3) r.cover3_iv.push_back({ivu(P[0]), ivu(P[1]), ivu(P[2])});
+      for (int m = 0; m < 3; ++m) r.cover_lo[m] = HUGE_VAL, r.cover_hi[m] = -HUGE_VAL;
+      for (const Q3& P : r.cover3)
+        for (int m = 0; m < 3; ++m) r.cover_lo[m] = std::min(r.cover_lo[m], down(P[m])), r.cover_hi[m] = std::max(r.cover_hi[m], up(P[m]));
+    }
     r.cover_centroid_iv = centroid_iv(r.cover3_iv);
     r.base.reserve(2);
     r.base.emplace_back(f.N, f.A);
