@@ -231,8 +231,36 @@ std::vector<P> simplify_ring(const std::vector<P>& in, const Collinear& collinea
   if (r.size() < 3) r.clear();
   return r;
 }
+// (Three points whose interval cross product is certainly not zero are not collinear: the exact
+// cross product only where the intervals hold zero.)
 inline QRing simplify_ring(const QRing& in) {
-  return simplify_ring(in, [](const QP2& a, const QP2& b, const QP2& c) { return cross2(a, b, c) == 0; });
+  return simplify_ring(in, [](const QP2& a, const QP2& b, const QP2& c) {
+    {
+      CGAL::Protect_FPU_rounding<true> upward;
+      const IVU ax = ivu(a[0]), ay = ivu(a[1]);
+      const IVU o = (ivu(b[0]) - ax) * (ivu(c[1]) - ay) - (ivu(b[1]) - ay) * (ivu(c[0]) - ax);
+      if (o.inf() > 0 || o.sup() < 0) return false;
+    }
+    return cross2(a, b, c) == 0;
+  });
+}
+
+inline Q ring_area2(const QRing& r);
+
+// Whether twice the signed area of r (ring_area2) is zero: in intervals first, exactly only where
+// they hold zero.
+inline bool ring_area_is_zero(const QRing& r) {
+  {
+    CGAL::Protect_FPU_rounding<true> upward;
+    IVU s(0);
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const QP2& a = r[i];
+      const QP2& b = r[(i + 1) % r.size()];
+      s += ivu(a[0]) * ivu(b[1]) - ivu(a[1]) * ivu(b[0]);
+    }
+    if (s.inf() > 0 || s.sup() < 0) return false;
+  }
+  return ring_area2(r) == 0;
 }
 
 inline Q ring_area2(const QRing& r) {

@@ -57,7 +57,7 @@ std::vector<Receiver> ExactReference::Impl::receivers(const Q3& lo, const Q3& hi
       whole = whole && keeps[m][0] && keeps[m][1];
     }
     QRing ring = whole ? QRing{} : simplify_ring(f.clip_to_box(tri_ring, lo, hi, keeps));
-    if (!whole && (ring.empty() || ring_area2(ring) == 0)) continue;
+    if (!whole && (ring.empty() || ring_area_is_zero(ring))) continue;
     // (!whole: some vertex lies outside the box, so the clipped ring is not the triangle's.)
     GuideReceiver& g = r.guide;
     const bool swapped = f.N[f.k] < 0;  // ccw_ring's order: 0, 2, 1
