@@ -555,13 +555,27 @@ ShadowSet ExactReference::Impl::shadows(const Receiver& r, const Vec3& vd, const
     if (sa == CGAL::NEGATIVE) std::reverse(ids.begin(), ids.end());
     std::vector<EP2> sh;
     for (int id : ids) sh.push_back(out.points[std::size_t(id)]);
-    if (!overlaps) overlaps = overlap_with_area(sh, cover);
+    if (!overlaps) overlaps = r.filters ? overlap_with_area_filtered(sh, cover) : overlap_with_area(sh, cover);
     if (!*overlaps) continue;  // its shadow misses the receiver's cover
     out.any = true;
     if (meets_within == std::optional<bool>(false)) continue;  // it misses all that matters
-    // A convex shadow that contains every receiver vertex hides the whole receiver.
-    bool covers = true;
-    for (std::size_t e = 0; e < sh.size() && covers; ++e)
+    // A convex shadow that contains every receiver vertex hides the whole receiver. On the points'
+    // intervals first (a vertex certainly outside one edge decides it: no exact orientation of a
+    // vertex on another edge's line), exactly where they leave it open.
+    bool covers = true, open = !r.filters;
+    if (r.filters) {
+      CGAL::Protect_FPU_rounding<true> upward;
+      for (std::size_t e = 0; e < sh.size() && covers; ++e)
+        for (const EP2& p : ring) {
+          const IVU o = orient_iv(CGAL::approx(sh[e]), CGAL::approx(sh[(e + 1) % sh.size()]), CGAL::approx(p));
+          if (o.sup() < 0) {
+            covers = false;
+            break;
+          }
+          open = open || !(o.inf() >= 0);
+        }
+    }
+    for (std::size_t e = 0; e < sh.size() && covers && open; ++e)
       for (const EP2& p : ring)
         if (orient(sh[e], sh[(e + 1) % sh.size()], p) < 0) {
           covers = false;

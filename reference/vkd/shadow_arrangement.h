@@ -180,4 +180,38 @@ inline bool overlap_with_area(const std::vector<EP2>& P, const std::vector<EP2>&
   return !edge_separates(P, C, outside) && !edge_separates(C, P, outside);
 }
 
+// overlap_with_area, the same answer, with each edge's orientations on the points' intervals
+// first: an edge that some point certainly enters separates nothing, and only the points that the
+// intervals leave undecided are oriented exactly (a shadow edge through a cover vertex, say, where
+// the exact loop above may evaluate lazy points before it meets a point certainly inside).
+// Outside any rounding scope (it opens its own).
+inline bool overlap_with_area_filtered(const std::vector<EP2>& P, const std::vector<EP2>& C) {
+  auto separates = [](const std::vector<EP2>& A, const std::vector<EP2>& B) {
+    std::vector<char> undecided(B.size());
+    for (std::size_t e = 0; e < A.size(); ++e) {
+      const EP2 &a = A[e], &b = A[(e + 1) % A.size()];
+      int state = 1;  // 1: every point certainly out, 0: some point certainly in, 2: some undecided
+      {
+        CGAL::Protect_FPU_rounding<true> upward;
+        for (std::size_t k = 0; k < B.size(); ++k) {
+          const IVU o = orient_iv(CGAL::approx(a), CGAL::approx(b), CGAL::approx(B[k]));
+          undecided[k] = !(o.inf() > 0 || o.sup() <= 0);
+          if (o.inf() > 0) {
+            state = 0;
+            break;
+          }
+          if (undecided[k]) state = 2;
+        }
+      }
+      if (state == 0) continue;
+      bool all_out = true;
+      for (std::size_t k = 0; k < B.size() && all_out && state == 2; ++k)
+        if (undecided[k] && orient(a, b, B[k]) > 0) all_out = false;
+      if (all_out) return true;
+    }
+    return false;
+  };
+  return !separates(P, C) && !separates(C, P);
+}
+
 }  // namespace vkd::exact_detail
