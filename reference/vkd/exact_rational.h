@@ -233,17 +233,16 @@ std::vector<P> simplify_ring(const std::vector<P>& in, const Collinear& collinea
 }
 // (Three points whose interval cross product is certainly not zero are not collinear: the exact
 // cross product only where the intervals hold zero.)
-inline QRing simplify_ring(const QRing& in) {
-  return simplify_ring(in, [](const QP2& a, const QP2& b, const QP2& c) {
-    {
-      CGAL::Protect_FPU_rounding<true> upward;
-      const IVU ax = ivu(a[0]), ay = ivu(a[1]);
-      const IVU o = (ivu(b[0]) - ax) * (ivu(c[1]) - ay) - (ivu(b[1]) - ay) * (ivu(c[0]) - ax);
-      if (o.inf() > 0 || o.sup() < 0) return false;
-    }
-    return cross2(a, b, c) == 0;
-  });
+inline bool collinear_q(const QP2& a, const QP2& b, const QP2& c) {
+  {
+    CGAL::Protect_FPU_rounding<true> upward;
+    const IVU ax = ivu(a[0]), ay = ivu(a[1]);
+    const IVU o = (ivu(b[0]) - ax) * (ivu(c[1]) - ay) - (ivu(b[1]) - ay) * (ivu(c[0]) - ax);
+    if (o.inf() > 0 || o.sup() < 0) return false;
+  }
+  return cross2(a, b, c) == 0;
 }
+inline QRing simplify_ring(const QRing& in) { return simplify_ring(in, collinear_q); }
 
 inline Q ring_area2(const QRing& r);
 

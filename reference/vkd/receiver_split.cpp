@@ -95,7 +95,7 @@ std::optional<WindingSeed> ExactReference::Impl::fence(const Receiver& r, const 
   if (within) {  // the rectangle's sides as fence curves (exact doubles)
     const std::array<EP2, 4> corner{known_point(b[0], b[2]), known_point(b[1], b[2]), known_point(b[1], b[3]),
                                     known_point(b[0], b[3])};
-    for (std::size_t k = 0; k < 4; ++k) curves.push_back({corner[k], corner[(k + 1) % 4], Winding{0, 0, 1}, std::nullopt});
+    for (std::size_t k = 0; k < 4; ++k) curves.push_back({corner[k], corner[(k + 1) % 4], Winding{0, 0, 1}, std::nullopt, std::nullopt});
   }
   // The shadow curves trimmed to the box widened once more (their ends then stay clear of the
   // fence's edges): nothing inside the fence changes.
@@ -142,16 +142,45 @@ bool ExactReference::Impl::split_receiver(const Receiver& r, const std::vector<c
   std::map<ShadowSet::Key, EP2> canon;  // one object per viewpoint-independent point across the sets
   // A receiver's own ring is also the fence of a seeded walk (below); an earlier region is not
   // (it need not be connected).
-  auto receiver_edge = [&](const EP2& a, const EP2& b) {  // inside on its left
-    curves.push_back({a, b, Winding{0, 1, within ? 0 : 1}, std::nullopt});
+  // (inside on its left; on_line: a line it is known to lie on, WCurve::on_line)
+  auto receiver_edge = [&](const EP2& a, const EP2& b, std::optional<std::pair<EP2, EP2>> on_line = std::nullopt) {
+    curves.push_back({a, b, Winding{0, 1, within ? 0 : 1}, std::nullopt, std::move(on_line)});
   };
   if (within) {
     canon = within->canon;
-    for (const auto& e : within->edges) receiver_edge(e.first, e.second);
+    for (std::size_t k = 0; k < within->edges.size(); ++k) {
+      const auto& e = within->edges[k];
+      receiver_edge(e.first, e.second, within->lines[k]);  // (the lines the region's edges are known on: below)
+    }
   } else {
     std::vector<EP2> ring;
-    for (const auto& p : r.ring) ring.push_back(ep2(p));
-    for (std::size_t k = 0; k < ring.size(); ++k) receiver_edge(ring[k], ring[(k + 1) % ring.size()]);
+    for (std::size_t k = 0; k < r.ring.size(); ++k) {
+      ring.push_back(ep2(r.ring[k]));
+      // The ring is the whole scene triangle: each vertex is also the key of the shadows' point
+      // for that vertex, where an occluder has it in the receiver's plane (a neighbour sharing
+      // it). One object for both (canon), so that the arrangement sees one point, and a shadow
+      // edge along a shared edge is the receiver's own edge, not a collinear copy of it whose
+      // every predicate with the ring is degenerate (exact, with lazy points evaluated).
+      if (!r.ring_points.empty()) canon.emplace(ShadowSet::Key{r.ring_points[k], r.ring_points[k]}, ring.back());
+    }
+    // A clipped ring: the scene triangle's vertices as the same objects (canon), and each ring edge
+    // on a triangle edge with that edge's line, whose ends a neighbour's shadow edge along it
+    // shares: the arrangement knows the two on one line, and the ring's points on it, by
+    // construction (WindingContext's incidences), not by degenerate exact predicates.
+    std::array<const EP2*, 3> corner{};
+    if (!r.ring_lines.empty()) {
+      const Triangle& td = scene.triangles[r.t];
+      const int fi = r.frame().i, fj = r.frame().j;
+      for (int v = 0; v < 3; ++v) {
+        const Vec3& P = td[std::size_t(v)];
+        corner[std::size_t(v)] = &canon.emplace(ShadowSet::Key{P, P}, known_point(P[std::size_t(fi)], P[std::size_t(fj)])).first->second;
+      }
+    }
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+      const int e = r.ring_lines.empty() ? -1 : r.ring_lines[k];
+      if (e >= 0) receiver_edge(ring[k], ring[(k + 1) % ring.size()], std::make_pair(*corner[std::size_t(e)], *corner[std::size_t((e + 1) % 3)]));
+      else receiver_edge(ring[k], ring[(k + 1) % ring.size()]);
+    }
   }
   const std::size_t receiver_curves = curves.size();
   for (const ShadowSet* s : sets) s->curves(curves, canon);
@@ -210,11 +239,17 @@ bool ExactReference::Impl::split_receiver(const Receiver& r, const std::vector<c
       }
     }
     if (region && g == Region::Visible) {  // the face lies on the left of each of its edges
-      auto add = [&](const std::vector<int>& ids) {
-        for (std::size_t k = 0; k < ids.size(); ++k) region->edges.emplace_back(pts.object(ids[k]), pts.object(ids[(k + 1) % ids.size()]));
+      // Each edge with the line it is known on (WindingContext::line_of): the pieces of one receiver
+      // or shadow edge stay known on one line in the ancestors' arrangements, where a neighbour's
+      // shadow along the same edge shares it.
+      auto add = [&](const std::vector<int>& ids, const std::vector<std::array<int, 2>>& lines) {
+        for (std::size_t k = 0; k < ids.size(); ++k) {
+          region->edges.emplace_back(pts.object(ids[k]), pts.object(ids[(k + 1) % ids.size()]));
+          region->lines.emplace_back(pts.object(lines[k][0]), pts.object(lines[k][1]));
+        }
       };
-      for (const auto& c : f.outer) add(c);
-      for (const auto& c : f.holes) add(c);
+      for (std::size_t k = 0; k < f.outer.size(); ++k) add(f.outer[k], f.outer_lines[k]);
+      for (std::size_t k = 0; k < f.holes.size(); ++k) add(f.holes[k], f.hole_lines[k]);
     }
   }
   return visible;

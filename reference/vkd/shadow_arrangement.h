@@ -103,7 +103,7 @@ struct ShadowSet {
     for (const auto& e : net) {
       if (e.second == 0) continue;
       const EP2 &a = obj(e.first.first), &b = obj(e.first.second);
-      out.push_back({a, b, Winding{e.second, 0}, std::nullopt});  // e.second edges a->b, interior on their left
+      out.push_back({a, b, Winding{e.second, 0}, std::nullopt, std::nullopt});  // e.second edges a->b, interior on their left
     }
   }
 };
@@ -116,6 +116,7 @@ inline EP2 ep2(const QP2& p) { return known_point(p); }
 struct VisibleRegion {
   bool valid = false;
   std::vector<std::pair<EP2, EP2>> edges;
+  std::vector<std::pair<EP2, EP2>> lines;  // per edge: two points of the line it is known on (WindingContext::line_of)
   std::map<std::pair<Vec3, Vec3>, EP2> canon;
 };
 

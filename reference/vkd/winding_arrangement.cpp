@@ -149,6 +149,34 @@ int WindingContext::id_of(const EP2& p) {
   return id;
 }
 
+bool WindingContext::on_line(int x, const std::array<int, 2>& L) const {
+  if (x == L[0] || x == L[1]) return true;
+  const std::array<int, 2>& cr = crossing_of_[std::size_t(x)];
+  if (cr[0] >= 0) return seg_line_[std::size_t(cr[0])] == L || seg_line_[std::size_t(cr[1])] == L;
+  for (const auto& k : on_line_)
+    if (k.first == x && k.second == L) return true;
+  return false;
+}
+
+bool WindingContext::known_collinear(int p, int q, int r) const {
+  // A line that all three lie on: one that p, q or r is known on (by its recorded incidences or,
+  // for a crossing, its segments' lines); a line's two points alone are not three.
+  auto try_lines_of = [&](int x) {
+    const std::array<int, 2>& cr = crossing_of_[std::size_t(x)];
+    if (cr[0] >= 0) {
+      for (int sg : cr) {
+        const std::array<int, 2>& L = seg_line_[std::size_t(sg)];
+        if (on_line(p, L) && on_line(q, L) && on_line(r, L)) return true;
+      }
+      return false;
+    }
+    for (const auto& k : on_line_)
+      if (k.first == x && on_line(p, k.second) && on_line(q, k.second) && on_line(r, k.second)) return true;
+    return false;
+  };
+  return try_lines_of(p) || try_lines_of(q) || try_lines_of(r);
+}
+
 std::vector<WindingContext::Curve> WindingContext::add(const std::vector<WCurve>& in) {
   std::vector<Curve> out;
   out.reserve(in.size());
@@ -171,6 +199,14 @@ std::vector<WindingContext::Curve> WindingContext::add(const std::vector<WCurve>
     } else {
       seg_ends_.push_back({a.id, b.id});
     }
+    // The line it is known to lie on, for the incidences: its on_line, else its segment's line;
+    // its ends (and its line points) are on it.
+    std::array<int, 2> L = seg_ends_.back();
+    if (c.on_line) L = {id_of(c.on_line->first), id_of(c.on_line->second)};
+    if (L[0] > L[1]) std::swap(L[0], L[1]);
+    seg_line_.push_back(L);
+    for (int e : {a.id, b.id, seg_ends_.back()[0], seg_ends_.back()[1]})
+      if (e != L[0] && e != L[1]) on_line_.emplace_back(e, L);
     seg_vertical_.push_back(compare_x(a, b) == CGAL::EQUAL);
     out.push_back({a, b, s, w});
   }
@@ -279,6 +315,8 @@ CGAL::Comparison_result WindingContext::compare_xy(const Point& p, const Point& 
 CGAL::Orientation WindingContext::orientation(const Point& p, const Point& q, const Point& r) {
   if (p.id == q.id || q.id == r.id || p.id == r.id) return CGAL::COLLINEAR;
   if (const auto s = certain_sign((q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x))) return CGAL::Orientation(*s);
+  // All three on one line by construction (p, q, r are distinct).
+  if (known_collinear(p.id, q.id, r.id)) return CGAL::COLLINEAR;
   const QP2 &a = exact_here(p.id), &b = exact_here(q.id), &c = exact_here(r.id);
   return CGAL::Orientation(orientation_sign(a, b, c));
 }
@@ -315,10 +353,14 @@ bool WindingContext::collinear(int a, int b, int c) {
 
 CGAL::Comparison_result WindingContext::compare_slope(int s, int t) {
   const std::array<int, 2> a = seg_ends_[std::size_t(s)], b = seg_ends_[std::size_t(t)];
+  const std::array<int, 2> &la = seg_line_[std::size_t(s)], &lb = seg_line_[std::size_t(t)];
+  if (la == lb) return CGAL::EQUAL;  // one known line
   const Point &a0 = points_[std::size_t(a[0])], &a1 = points_[std::size_t(a[1])];
   const Point &b0 = points_[std::size_t(b[0])], &b1 = points_[std::size_t(b[1])];
   // dy_a / dx_a against dy_b / dx_b, both dx > 0 (left to right, not vertical).
   if (const auto g = certain_sign((a1.y - a0.y) * (b1.x - b0.x) - (b1.y - b0.y) * (a1.x - a0.x))) return sign_of(*g);
+  // One line by construction: the points of one's known line known on the other's.
+  if ((on_line(lb[0], la) && on_line(lb[1], la)) || (on_line(la[0], lb) && on_line(la[1], lb))) return CGAL::EQUAL;
   const QP2 &p0 = exact_here(a[0]), &p1 = exact_here(a[1]), &q0 = exact_here(b[0]), &q1 = exact_here(b[1]);
   return sign_of(slope_sign(p0, p1, q0, q1));
 }
@@ -609,28 +651,36 @@ void winding_faces(const std::vector<WCurve>& in, WindingFaces& out, const std::
     }
   const int unbounded = root(arr.unbounded_face()->data().group);
   std::vector<std::vector<std::vector<int>>> cycles(faces.size());
+  std::vector<std::vector<std::vector<std::array<int, 2>>>> cycle_lines(faces.size());
   std::unordered_set<const void*> traced;
   for (auto h = arr.halfedges_begin(); h != arr.halfedges_end(); ++h) {
     if (inner(h) || traced.count(&*h)) continue;
     const int g = root(h->face()->data().group);
     if (g == unbounded) continue;
     std::vector<int> cycle;
+    std::vector<std::array<int, 2>> lines;
     Arr::Halfedge_const_handle c = h;
     do {
       traced.insert(&*c);
       cycle.push_back(c->source()->point().id);
+      lines.push_back(ctx.line_of(c->curve().seg));  // the edge from this vertex on: halfedge c
       Arr::Halfedge_const_handle n = c->next();
       while (inner(n)) n = n->twin()->next();
       c = n;
     } while (c != Arr::Halfedge_const_handle(h));
     cycles[std::size_t(g)].push_back(std::move(cycle));
+    cycle_lines[std::size_t(g)].push_back(std::move(lines));
   }
   // Each group's outer boundary runs counter-clockwise (positive area), its holes clockwise.
   for (std::size_t g = 0; g < faces.size(); ++g) {
     if (cycles[g].empty()) continue;
     WindingFace w;
     w.region = faces[g]->data().region;
-    for (auto& c : cycles[g]) (ctx.area_sign(c) > 0 ? w.outer : w.holes).push_back(std::move(c));
+    for (std::size_t k = 0; k < cycles[g].size(); ++k) {
+      const bool outer = ctx.area_sign(cycles[g][k]) > 0;
+      (outer ? w.outer : w.holes).push_back(std::move(cycles[g][k]));
+      (outer ? w.outer_lines : w.hole_lines).push_back(std::move(cycle_lines[g][k]));
+    }
     if (w.outer.size() != 1) throw std::logic_error("winding arrangement: a piece without exactly one outer boundary");
     out.faces.push_back(std::move(w));
   }

@@ -59,6 +59,9 @@ struct WCurve {
   EP2 a, b;
   Winding w;
   std::optional<std::pair<EP2, EP2>> line;
+  // Two points of the curve's line by construction (another edge's ends, say, that it is a piece
+  // of), for the arrangement's incidences only: its geometry is that of its ends (or `line`).
+  std::optional<std::pair<EP2, EP2>> on_line;
 };
 
 // The points, segments and exact fallbacks of one arrangement (one thread). A point is an id:
@@ -100,6 +103,9 @@ class WindingContext {
   // Compares the slopes of two non-vertical segments.
   CGAL::Comparison_result compare_slope(int s, int t);
   bool vertical(int s) const { return seg_vertical_[std::size_t(s)] != 0; }
+  // The ids of two points of the line that segment s is known to lie on (its input's on_line,
+  // else its line points), sorted.
+  const std::array<int, 2>& line_of(int s) const { return seg_line_[std::size_t(s)]; }
   // Whether points a, b, c are collinear (in any rounding mode).
   bool collinear(int a, int b, int c);
   // The sign of the area of a ring of ids (outside the sweep's scope: it rounds to nearest for
@@ -134,6 +140,16 @@ class WindingContext {
   std::vector<char> seg_vertical_;
   std::unordered_map<std::ptrdiff_t, int> by_object_;  // by the EP2's representation (CGAL::Handle::id)
   std::unordered_map<std::uint64_t, int> by_crossing_;
+  // Incidences known by construction, so that a predicate on three points of one line, or on two
+  // segments of one line, is answered without exact arithmetic (intervals cannot show a zero).
+  // A line is the sorted pair of ids of two points on it. Each segment is known to lie on
+  // seg_line_ (its input's on_line, else its line points); a crossing lies on its two segments'
+  // lines; an input point on the lines recorded in on_line_ (appended, searched only by the exact
+  // fallbacks), and on the lines it defines.
+  std::vector<std::array<int, 2>> seg_line_;
+  std::vector<std::pair<int, std::array<int, 2>>> on_line_;
+  bool on_line(int x, const std::array<int, 2>& L) const;
+  bool known_collinear(int p, int q, int r) const;
   std::size_t exact_count_ = 0;
   int id_of(const EP2& p);
 };
@@ -144,6 +160,9 @@ class WindingContext {
 struct WindingFace {
   Region region = Region::Unset;
   std::vector<std::vector<int>> outer, holes;
+  // Per ring, per edge (from ring[k] to ring[k + 1]): the ids of its segment's line points
+  // (WindingContext::line_of), a line that holds the edge.
+  std::vector<std::vector<std::array<int, 2>>> outer_lines, hole_lines;
 };
 struct WindingFaces {
   WindingContext points;  // the ids' exact values and objects

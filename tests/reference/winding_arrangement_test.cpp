@@ -203,7 +203,7 @@ Q area2(const Ring& r) {
 // triangles share an edge of an earlier one (the same point objects, in the opposite direction),
 // some points are a second object for an existing value (given as a rational, or as the lazy
 // intersection of two grid lines through it), some are the intersection of two grid segments.
-std::vector<WCurve> random_scene(std::mt19937_64& g, std::string& text) {
+std::vector<WCurve> random_scene(std::mt19937_64& g, std::string& text, bool pieces = false) {
   const int den = std::array<int, 3>{1, 3, 7}[g() % 3];
   std::uniform_int_distribution<int> K(0, 8);
   std::map<std::pair<int, int>, EP2> pool;
@@ -238,7 +238,7 @@ std::vector<WCurve> random_scene(std::mt19937_64& g, std::string& text) {
   std::vector<WCurve> cs;
   std::ostringstream os;
   auto add = [&](const EP2& a, const EP2& b, Winding w) {
-    cs.push_back({a, b, w, std::nullopt});
+    cs.push_back({a, b, w, std::nullopt, std::nullopt});
     os << "(" << CGAL::exact(a) << ")->(" << CGAL::exact(b) << ") w " << w.shadow << "," << w.receiver << "\n";
   };
   int x0 = K(g) % 4, y0 = K(g) % 4, x1 = 4 + K(g) % 5, y1 = 4 + K(g) % 5;
@@ -264,6 +264,28 @@ std::vector<WCurve> random_scene(std::mt19937_64& g, std::string& text) {
   if (g() % 3 == 0) {  // a segment along the receiver's bottom edge line (collinear overlap)
     add(grid(K(g), y0), grid(K(g), y0), {1, 0});
   }
+  if (pieces && g() % 2 == 0) {
+    // Some shadow curves (the receiver's four stay first and whole) in pieces that know their line (WCurve::on_line, as the engine's clipped rings
+    // and regions): a piece's ends are a rational point of the curve and one of its ends, and the
+    // line is given by the curve's ends or by two points beyond them on it (the plain arrangement
+    // ignores on_line; its faces then have the cut points as vertices too).
+    std::vector<WCurve> split;
+    for (std::size_t k = 0; k < cs.size(); ++k) {
+      const WCurve& c = cs[k];
+      if (k < 4 || g() % 3 != 0) {
+        split.push_back(c);
+        continue;
+      }
+      const QP2 a = q2(c.a), b = q2(c.b);
+      auto at = [&](const Q& t) { return EP2(EK::FT(a[0] + t * (b[0] - a[0])), EK::FT(a[1] + t * (b[1] - a[1]))); };
+      const EP2 m = at(rat(1 + int(g() % 5), 7));
+      const std::pair<EP2, EP2> line = g() % 2 ? std::make_pair(c.a, c.b) : std::make_pair(at(rat(-2, 3)), at(rat(5, 2)));
+      split.push_back({c.a, m, c.w, std::nullopt, line});
+      split.push_back({m, c.b, c.w, std::nullopt, line});
+      os << "split (" << CGAL::exact(c.a) << ")->(" << CGAL::exact(c.b) << ") at (" << CGAL::exact(m) << ")\n";
+    }
+    cs = std::move(split);
+  }
   text = os.str();
   return cs;
 }
@@ -276,7 +298,7 @@ TEST_CASE("winding arrangement: the filtered faces equal the plain exact arrange
   std::size_t compared = 0, with_fallback = 0, nonempty = 0;
   for (int trial = 0; trial < 400; ++trial) {
     std::string text;
-    const std::vector<WCurve> cs = random_scene(g, text);
+    const std::vector<WCurve> cs = random_scene(g, text, true);
     CAPTURE(trial, text);
     std::size_t e1 = 0, e2 = 0, ex = 0;
     const std::vector<Face> plain = plain_faces(cs, e1);
@@ -355,7 +377,7 @@ TEST_CASE("winding arrangement: a seed inside the receiver, the curves that miss
     } else {
       const std::array<EP2, 4> corner{EP2(EK::FT(x0), EK::FT(y0)), EP2(EK::FT(x1), EK::FT(y0)), EP2(EK::FT(x1), EK::FT(y1)),
                                       EP2(EK::FT(x0), EK::FT(y1))};
-      for (std::size_t k = 0; k < 4; ++k) kept.push_back({corner[k], corner[(k + 1) % 4], Winding{0, 0, 1}, std::nullopt});
+      for (std::size_t k = 0; k < 4; ++k) kept.push_back({corner[k], corner[(k + 1) % 4], Winding{0, 0, 1}, std::nullopt, std::nullopt});
     }
     // The shadow curves that miss the fence left out, the rest trimmed to a rectangle a quarter
     // wider on each side (trim_to_rectangle: their ends outside it moved onto it, on the same lines).
@@ -389,4 +411,42 @@ TEST_CASE("winding arrangement: a seed inside the receiver, the curves that miss
   CHECK(trimmed > 100);
   CHECK(dropped_some > 50);
   CHECK(hidden_seeds > 30);
+}
+
+// The incidences known by construction (WCurve::on_line, crossings on their segments' lines): a
+// predicate on three points of one line, or on two pieces of one line, answered without exact
+// arithmetic, where the intervals cannot decide it (non-dyadic points: intervals of positive
+// width); the same answers as the plain context's exact fallbacks, which the plain one does take.
+TEST_CASE("winding arrangement: points and pieces known on one line are decided without exact arithmetic",
+          "[reference][arrangement]") {
+  auto pt = [](const Q& x, const Q& y) { return EP2(EK::FT(x), EK::FT(y)); };
+  const QP2 u{rat(1, 3), rat(1, 7)}, w{rat(10, 3), rat(22, 7)};
+  auto on_uw = [&](const Q& t) { return QP2{u[0] + t * (w[0] - u[0]), u[1] + t * (w[1] - u[1])}; };
+  const QP2 m = on_uw(rat(2, 5));
+  const EP2 U = pt(u[0], u[1]), W = pt(w[0], w[1]), M = pt(m[0], m[1]);
+  const EP2 P = pt(rat(1, 3), rat(5, 1)), R = pt(rat(3, 1), rat(-1, 3));  // a segment across (U, W)
+  for (const bool hinted : {true, false}) {
+    CAPTURE(hinted);
+    const std::optional<std::pair<EP2, EP2>> line = hinted ? std::optional<std::pair<EP2, EP2>>(std::make_pair(U, W)) : std::nullopt;
+    const std::vector<WCurve> in{{U, M, {0, 1}, std::nullopt, line},  // two pieces of (U, W), knowing it
+                                 {M, W, {0, 1}, std::nullopt, line},
+                                 {W, U, {1, 0}, std::nullopt, std::nullopt},  // the whole edge, as a neighbour's shadow
+                                 {P, R, {1, 0}, std::nullopt, std::nullopt}};
+    WindingContext ctx;
+    CGAL::Protect_FPU_rounding<true> upward;
+    const std::vector<WindingContext::Curve> cs = ctx.add(in);
+    REQUIRE(cs.size() == 4);
+    const WindingContext::Point pu = ctx.point(U), pw = ctx.point(W), pm = ctx.point(M);
+    CHECK(ctx.orientation(pu, pw, pm) == CGAL::COLLINEAR);
+    CHECK(ctx.orientation(pm, pu, pw) == CGAL::COLLINEAR);
+    CHECK(ctx.compare_slope(cs[0].seg, cs[2].seg) == CGAL::EQUAL);
+    CHECK(ctx.compare_slope(cs[1].seg, cs[0].seg) == CGAL::EQUAL);
+    // The crossing of the whole edge with (P, R) lies on the pieces' line.
+    const WindingContext::Point x = ctx.crossing(cs[2].seg, cs[3].seg, {-100, 100, -100, 100});
+    CHECK(ctx.orientation(pu, pm, x) == CGAL::COLLINEAR);
+    // A point off the line: decided, hinted or not.
+    CHECK(ctx.orientation(pu, pw, ctx.point(P)) == CGAL::LEFT_TURN);
+    if (hinted) CHECK(ctx.exact_evaluations() == 0);
+    else CHECK(ctx.exact_evaluations() > 0);  // the plain context needs the exact values there
+  }
 }
