@@ -514,7 +514,14 @@ ShadowSet ExactReference::Impl::shadows(const Receiver& r, const Vec3& vd, const
         for (const QP2& q : region) region_iv.push_back({ivu(q[0]), ivu(q[1])});
       }
       if (region.size() < 3) continue;
-      for (const QP2& q : region) poly.push_back(out.exact_point(q));
+      // A vertex of the region that is a vertex of the whole triangle's cover (its ring) is that
+      // scene vertex: keyed, so that the arrangement takes the ring's own object for it.
+      for (const QP2& q : region) {
+        std::optional<ShadowSet::Key> key;
+        for (std::size_t m = 0; m < r.ring_points.size() && !key; ++m)
+          if (q == r.cover[m]) key = ShadowSet::Key{r.ring_points[m], r.ring_points[m]};
+        poly.push_back(out.exact_point(q, key));
+      }
     }
     // Drop repeated ids, then the orientation (exact sign of the area).
     std::vector<int> ids;

@@ -35,10 +35,10 @@ struct ShadowSet {
     keys.push_back(std::move(key));
     return int(points.size()) - 1;
   }
-  int exact_point(const QP2& p) {
+  int exact_point(const QP2& p, std::optional<Key> key = std::nullopt) {  // (key: as point()'s, for the first of the value)
     auto it = by_value.find(p);
     if (it != by_value.end()) return it->second;
-    const int id = point(known_point(p));
+    const int id = point(known_point(p), std::move(key));
     by_value.emplace(p, id);
     return id;
   }
