@@ -150,7 +150,9 @@ bool ExactReference::Impl::split_receiver(const Receiver& r, const std::vector<c
     canon = within->canon;
     for (std::size_t k = 0; k < within->edges.size(); ++k) {
       const auto& e = within->edges[k];
-      receiver_edge(e.first, e.second, within->lines[k]);  // (the lines the region's edges are known on: below)
+      // (the lines the region's edges are known on, below; not on the plain path, which decides
+      // every predicate exactly: tests/reference/filtered_exact_test.cpp compares the two)
+      receiver_edge(e.first, e.second, r.filters ? std::optional<std::pair<EP2, EP2>>(within->lines[k]) : std::nullopt);
     }
   } else {
     // A clipped ring: the scene triangle's vertices as the same objects as the shadows' (canon),
@@ -179,7 +181,7 @@ bool ExactReference::Impl::split_receiver(const Receiver& r, const std::vector<c
       if (!r.ring_points.empty()) canon.emplace(ShadowSet::Key{r.ring_points[k], r.ring_points[k]}, ring.back());
     }
     for (std::size_t k = 0; k < ring.size(); ++k) {
-      const int e = r.ring_lines.empty() ? -1 : r.ring_lines[k];
+      const int e = r.ring_lines.empty() || !r.filters ? -1 : r.ring_lines[k];  // (no line known on the plain path)
       if (e >= 0) receiver_edge(ring[k], ring[(k + 1) % ring.size()], std::make_pair(*corner[std::size_t(e)], *corner[std::size_t((e + 1) % 3)]));
       else receiver_edge(ring[k], ring[(k + 1) % ring.size()]);
     }
