@@ -171,6 +171,7 @@ add_executable(vkd_tests
   tests/reference/line_plane_test.cpp
   tests/reference/exact_frame_test.cpp
   tests/reference/candidate_traversal_test.cpp
+  tests/reference/labelled_clip_test.cpp
   tests/src/io/vtk_domains_test.cpp
   tests/fast/estimator_test.cpp
   tests/fast/shadow_regions_test.cpp

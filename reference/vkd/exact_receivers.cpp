@@ -4,119 +4,13 @@
 // exact_engine.h for the engine's other steps).
 #include "vkd/exact_engine.h"
 #include "vkd/exact_frame.h"
+#include "vkd/labelled_clip.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace vkd {
 
-namespace {
-
-// The scene triangle's vertex (0..2) at position p of its ccw ring (PlaneFrame::ccw_ring: 0, 1, 2,
-// or 0, 2, 1 when N_k < 0).
-int swapped_ccw(int p, const PlaneFrame<Q>& f) { return f.N[f.k] < 0 && p != 0 ? 3 - p : p; }
-// The triangle edge between vertices a and b: 0 for (0, 1), 1 for (1, 2), 2 for (2, 0).
-int triangle_edge(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return a == 0 ? (b == 1 ? 0 : 2) : 1;
-}
-
-// A ring with a label per edge and per vertex: edge k runs from ring[k] to ring[k + 1] on the line
-// labelled lines[k] (a triangle edge 0..2, or -1 for a line of the box); ring[k] is the triangle's
-// vertex vertices[k] (0..2), or a cut (-1).
-struct LabelledRing {
-  QRing ring;
-  std::vector<int> lines, vertices;
-};
-
-// clip_halfplane (polygon_integral.h), the very same points, with the edges' labels carried: an
-// edge that leaves a point on the clip line (a cut where the ring exits, or a kept vertex on the
-// line whose next vertex is outside) runs along the clip line (label -1); every other output edge
-// is a piece of the input edge it comes from.
-void clip_labelled(LabelledRing& r, const std::array<Q, 3>& c) {
-  const QRing& poly = r.ring;
-  const std::size_t n = poly.size();
-  LabelledRing out;
-  if (n == 0) {
-    r = std::move(out);
-    return;
-  }
-  std::vector<Q> f(n);
-  for (std::size_t i = 0; i < n; ++i) f[i] = c[0] * poly[i][0] + c[1] * poly[i][1] + c[2];
-  out.ring.reserve(n + 1);
-  out.lines.reserve(n + 1);
-  out.vertices.reserve(n + 1);
-  auto emit = [&](const QP2& p, int line, int vertex) {
-    if (out.ring.empty() || out.ring.back() != p) {
-      out.ring.push_back(p);
-      out.lines.push_back(line);
-      out.vertices.push_back(vertex);
-    } else {
-      out.lines.back() = line;  // the same point again: its edge on is the later one's
-      if (out.vertices.back() < 0) out.vertices.back() = vertex;
-    }
-  };
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t j = (i + 1) % n;
-    if (f[i] >= 0) emit(poly[i], f[i] == 0 && f[j] < 0 ? -1 : r.lines[i], r.vertices[i]);
-    if ((f[i] > 0 && f[j] < 0) || (f[i] < 0 && f[j] > 0)) {
-      const Q t = f[i] / (f[i] - f[j]);
-      emit(QP2{poly[i][0] + t * (poly[j][0] - poly[i][0]), poly[i][1] + t * (poly[j][1] - poly[i][1])}, f[i] > 0 ? -1 : r.lines[i], -1);
-    }
-  }
-  while (out.ring.size() > 1 && out.ring.front() == out.ring.back()) {
-    if (out.vertices.front() < 0) out.vertices.front() = out.vertices.back();
-    out.ring.pop_back();
-    out.lines.pop_back();
-    out.vertices.pop_back();
-  }
-  r = std::move(out);
-}
-
-// simplify_ring (exact_rational.h), the very same ring, with the labels: a dropped repeated point's
-// edge label goes to the point kept before it, and where a collinear vertex goes, the merged edge
-// keeps a triangle edge's label if either of its two pieces had one (both lie on one line).
-void simplify_labelled(LabelledRing& in) {
-  LabelledRing r;
-  for (std::size_t k = 0; k < in.ring.size(); ++k) {
-    if (r.ring.empty() || !(r.ring.back() == in.ring[k])) {
-      r.ring.push_back(in.ring[k]);
-      r.lines.push_back(in.lines[k]);
-      r.vertices.push_back(in.vertices[k]);
-    } else {
-      r.lines.back() = in.lines[k];
-      if (r.vertices.back() < 0) r.vertices.back() = in.vertices[k];
-    }
-  }
-  while (r.ring.size() > 1 && r.ring.front() == r.ring.back()) {
-    if (r.vertices.front() < 0) r.vertices.front() = r.vertices.back();
-    r.ring.pop_back();
-    r.lines.pop_back();
-    r.vertices.pop_back();
-  }
-  bool changed = true;
-  while (changed && r.ring.size() >= 3) {
-    changed = false;
-    for (std::size_t i = 0; i < r.ring.size() && r.ring.size() >= 3; ++i) {
-      const std::size_t h = (i + r.ring.size() - 1) % r.ring.size();
-      const QP2& a = r.ring[h];
-      const QP2& b = r.ring[i];
-      const QP2& c = r.ring[(i + 1) % r.ring.size()];
-      if (collinear_q(a, b, c)) {
-        if (r.lines[h] < 0) r.lines[h] = r.lines[i];
-        r.ring.erase(r.ring.begin() + long(i));
-        r.lines.erase(r.lines.begin() + long(i));
-        r.vertices.erase(r.vertices.begin() + long(i));
-        changed = true;
-        break;
-      }
-    }
-  }
-  if (r.ring.size() < 3) r = {};
-  in = std::move(r);
-}
-
-}  // namespace
 
 std::vector<std::size_t> ExactReference::Impl::in_bbox(const CGAL::Bbox_3& b) const {
   std::vector<Primitive::Id> ids;
@@ -169,21 +63,7 @@ std::vector<Receiver> ExactReference::Impl::receivers(const Q3& lo, const Q3& hi
       // PlaneFrame::clip_to_box and simplify_ring with each edge's line carried (LabelledRing):
       // which of the ring's edges lie on the triangle's edges (split_receiver gives those the
       // triangle edge's line, which the neighbours' shadows share).
-      LabelledRing lr{tri_ring, {}, {}};
-      for (int e = 0; e < 3; ++e) {  // ring edge e, from tri_ring[e]: the triangle edge of its two vertices
-        const int a = e, b = (e + 1) % 3;
-        const int va = swapped_ccw(a, f), vb = swapped_ccw(b, f);
-        lr.lines.push_back(triangle_edge(va, vb));
-        lr.vertices.push_back(va);
-      }
-      bool small = false;
-      for (int m : {f.i, f.j, f.k})
-        for (int sd = 0; sd < 2 && !small; ++sd) {
-          if (keeps[std::size_t(m)][std::size_t(sd)]) continue;
-          clip_labelled(lr, f.box_halfplane(m, sd, lo, hi));
-          small = lr.ring.size() < 3;
-        }
-      simplify_labelled(lr);
+      LabelledRing lr = clip_triangle_labelled(f, tri_ring, lo, hi, keeps);
       ring = std::move(lr.ring);
       r.ring_lines = std::move(lr.lines);
       r.ring_vertices = std::move(lr.vertices);

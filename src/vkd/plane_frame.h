@@ -73,7 +73,9 @@ struct PlaneFrame {
   /// The part of the polygon `ring` (projection coordinates, e.g. ccw_ring()) inside the box
   /// lo <= p <= hi: clipped by the box's six half-planes in this frame (Sutherland-Hodgman);
   /// fewer than 3 points when nothing of it is left; the planes of axes i, j, k in turn, each lower
-  /// then upper. The one box clip of the exact, double-double and double paths. `keeps[m][s]`: the
+  /// then upper. The one box clip of the exact, double-double and double paths (the exact receivers
+  /// use reference/vkd/labelled_clip.h, the same clip with its points' and edges' labels, tested
+  /// against this one). `keeps[m][s]`: the
   /// caller knows that the half-plane of axis m, side s (box_halfplane) holds the whole ring, so
   /// that clipping by it would change nothing: skipped.
   std::vector<Pt2<T>> clip_to_box(std::vector<Pt2<T>> ring, const std::array<T, 3>& lo, const std::array<T, 3>& hi,
