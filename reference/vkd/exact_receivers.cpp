@@ -11,7 +11,6 @@
 
 namespace vkd {
 
-
 std::vector<std::size_t> ExactReference::Impl::in_bbox(const CGAL::Bbox_3& b) const {
   std::vector<Primitive::Id> ids;
   tree.all_intersected_primitives(b, std::back_inserter(ids));

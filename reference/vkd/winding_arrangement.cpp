@@ -149,13 +149,19 @@ int WindingContext::id_of(const EP2& p) {
   return id;
 }
 
+namespace {
+// Orders on_line_'s (point, line) entries by point alone, for equal_range.
+struct ByPoint {
+  bool operator()(const std::pair<int, std::array<int, 2>>& e, int x) const { return e.first < x; }
+  bool operator()(int x, const std::pair<int, std::array<int, 2>>& e) const { return x < e.first; }
+};
+}  // namespace
+
 bool WindingContext::on_line(int x, const std::array<int, 2>& L) const {
   if (x == L[0] || x == L[1]) return true;
   const std::array<int, 2>& cr = crossing_of_[std::size_t(x)];
   if (cr[0] >= 0) return seg_line_[std::size_t(cr[0])] == L || seg_line_[std::size_t(cr[1])] == L;
-  for (const auto& k : on_line_)
-    if (k.first == x && k.second == L) return true;
-  return false;
+  return std::binary_search(on_line_.begin(), on_line_.end(), std::make_pair(x, L));
 }
 
 bool WindingContext::known_collinear(int p, int q, int r) const {
@@ -170,8 +176,9 @@ bool WindingContext::known_collinear(int p, int q, int r) const {
       }
       return false;
     }
-    for (const auto& k : on_line_)
-      if (k.first == x && on_line(p, k.second) && on_line(q, k.second) && on_line(r, k.second)) return true;
+    const auto lines = std::equal_range(on_line_.begin(), on_line_.end(), x, ByPoint{});
+    for (auto k = lines.first; k != lines.second; ++k)
+      if (on_line(p, k->second) && on_line(q, k->second) && on_line(r, k->second)) return true;
     return false;
   };
   return try_lines_of(p) || try_lines_of(q) || try_lines_of(r);
@@ -210,6 +217,7 @@ std::vector<WindingContext::Curve> WindingContext::add(const std::vector<WCurve>
     seg_vertical_.push_back(compare_x(a, b) == CGAL::EQUAL);
     out.push_back({a, b, s, w});
   }
+  std::sort(on_line_.begin(), on_line_.end());  // (searched by point; none are added after add())
   return out;
 }
 

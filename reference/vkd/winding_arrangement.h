@@ -144,8 +144,8 @@ class WindingContext {
   // segments of one line, is answered without exact arithmetic (intervals cannot show a zero).
   // A line is the sorted pair of ids of two points on it. Each segment is known to lie on
   // seg_line_ (its input's on_line, else its line points); a crossing lies on its two segments'
-  // lines; an input point on the lines recorded in on_line_ (appended, searched only by the exact
-  // fallbacks), and on the lines it defines.
+  // lines; an input point on the lines recorded in on_line_ (sorted at the end of add(), searched
+  // only by the exact fallbacks), and on the lines it defines.
   std::vector<std::array<int, 2>> seg_line_;
   std::vector<std::pair<int, std::array<int, 2>>> on_line_;
   bool on_line(int x, const std::array<int, 2>& L) const;
