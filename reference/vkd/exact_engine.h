@@ -52,7 +52,8 @@ struct Receiver {
   // When the box clipped it: per ring edge (from ring[k] to ring[k + 1]), the scene triangle's
   // edge that it lies on (0: vertices 0, 1; 1: 1, 2; 2: 2, 0), or -1 (on a line of the box).
   std::vector<int> ring_lines;
-  std::vector<int> ring_vertices;  // and per ring point, the triangle's vertex that it is (0..2), or -1 (a cut)
+  // Per ring point (whole or clipped): the triangle's vertex that it is (0..2), or -1 (a cut).
+  std::vector<int> ring_vertices;
   std::vector<Halfspace> base;  // the receiver plane's half-spaces N . (q - A) >= 0 and <= 0
   std::array<double, 3> cover_lo, cover_hi;  // bounds of cover3: min of down(), max of up() per axis
   std::vector<IVU3> cover3_iv;  // cover3 and its centroid (the average of its points) as intervals (the pyramid's planes)

@@ -79,6 +79,7 @@ std::vector<Receiver> ExactReference::Impl::receivers(const Q3& lo, const Q3& hi
       r.cover3.push_back(std::move(swapped ? tr[2] : tr[1]));
       r.cover3.push_back(std::move(swapped ? tr[1] : tr[2]));
       r.ring_points = {td[0], swapped ? td[2] : td[1], swapped ? td[1] : td[2]};
+      r.ring_vertices = {0, swapped ? 2 : 1, swapped ? 1 : 2};
       g.ring3 = r.ring_points;
       // The cover's intervals and bounds from its double vertices (what ivu, down and up give on
       // their rationals: the doubles themselves).
@@ -105,15 +106,13 @@ std::vector<Receiver> ExactReference::Impl::receivers(const Q3& lo, const Q3& hi
         q[f.k] = al * q[f.i] + be * q[f.j] + ga;
         g.ring3.push_back(q);
       }
-    }
-    r.ring = std::move(ring);
-    if (!whole) {
       for (const auto& p : r.cover) r.cover_iv.push_back({ivu(p[0]), ivu(p[1])});
       for (const Q3& P : r.cover3) r.cover3_iv.push_back({ivu(P[0]), ivu(P[1]), ivu(P[2])});
       for (int m = 0; m < 3; ++m) r.cover_lo[m] = HUGE_VAL, r.cover_hi[m] = -HUGE_VAL;
       for (const Q3& P : r.cover3)
         for (int m = 0; m < 3; ++m) r.cover_lo[m] = std::min(r.cover_lo[m], down(P[m])), r.cover_hi[m] = std::max(r.cover_hi[m], up(P[m]));
     }
+    r.ring = std::move(ring);
     r.cover_centroid_iv = centroid_iv(r.cover3_iv);
     r.base.reserve(2);
     r.base.emplace_back(f.N, f.A);

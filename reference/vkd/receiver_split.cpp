@@ -155,30 +155,25 @@ bool ExactReference::Impl::split_receiver(const Receiver& r, const std::vector<c
       receiver_edge(e.first, e.second, r.filters ? std::optional<std::pair<EP2, EP2>>(within->lines[k]) : std::nullopt);
     }
   } else {
-    // A clipped ring: the scene triangle's vertices as the same objects as the shadows' (canon),
-    // the ring's own points among them; and each ring edge on a triangle edge with that edge's
-    // line, whose ends a neighbour's shadow edge along it shares: the arrangement knows the two on
-    // one line, and the ring's points on it, by construction (WindingContext's incidences), not by
-    // degenerate exact predicates.
+    // The scene triangle's vertices as the same objects as the shadows' points for them (canon:
+    // an occluder that has the vertex in the receiver's plane, a neighbour sharing it), the ring's
+    // own points among them: the arrangement sees one point, and a shadow edge along a shared
+    // edge is the receiver's own edge, not a collinear copy whose every predicate with the ring is
+    // degenerate. And a clipped ring's edge on a triangle edge with that edge's line, whose ends a
+    // neighbour's shadow edge along it shares: the arrangement knows the two on one line, and the
+    // ring's points on it, by construction (WindingContext's incidences), not by degenerate exact
+    // predicates.
     std::array<const EP2*, 3> corner{};
-    if (!r.ring_lines.empty()) {
-      const Triangle& td = scene.triangles[r.t];
-      const int fi = r.frame().i, fj = r.frame().j;
-      for (int v = 0; v < 3; ++v) {
-        const Vec3& P = td[std::size_t(v)];
-        corner[std::size_t(v)] = &canon.emplace(ShadowSet::Key{P, P}, known_point(P[std::size_t(fi)], P[std::size_t(fj)])).first->second;
-      }
+    const Triangle& td = scene.triangles[r.t];
+    const int fi = r.frame().i, fj = r.frame().j;
+    for (int v = 0; v < 3; ++v) {
+      const Vec3& P = td[std::size_t(v)];
+      corner[std::size_t(v)] = &canon.emplace(ShadowSet::Key{P, P}, known_point(P[std::size_t(fi)], P[std::size_t(fj)])).first->second;
     }
     std::vector<EP2> ring;
     for (std::size_t k = 0; k < r.ring.size(); ++k) {
-      const int v = r.ring_vertices.empty() ? -1 : r.ring_vertices[k];
+      const int v = r.ring_vertices[k];
       ring.push_back(v >= 0 ? *corner[std::size_t(v)] : ep2(r.ring[k]));
-      // The ring is the whole scene triangle: each vertex is also the key of the shadows' point
-      // for that vertex, where an occluder has it in the receiver's plane (a neighbour sharing
-      // it). One object for both (canon), so that the arrangement sees one point, and a shadow
-      // edge along a shared edge is the receiver's own edge, not a collinear copy of it whose
-      // every predicate with the ring is degenerate (exact, with lazy points evaluated).
-      if (!r.ring_points.empty()) canon.emplace(ShadowSet::Key{r.ring_points[k], r.ring_points[k]}, ring.back());
     }
     for (std::size_t k = 0; k < ring.size(); ++k) {
       const int e = r.ring_lines.empty() || !r.filters ? -1 : r.ring_lines[k];  // (no line known on the plain path)
