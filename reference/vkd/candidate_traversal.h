@@ -59,20 +59,70 @@ struct CandidatePool {
     }
   }
   /// Appends to out the ids whose boxes (boxes[id]) may meet the polytope `planes` within `region`.
+  /// The same arithmetic as box_may_meet and upper_bound_on_boxes_in, on a compact copy of the
+  /// planes (the magnitudes |n~_m| and |o~_m| taken once: the same values), and a plane that
+  /// excludes a box is tried first on the next boxes (a conjunction of pure tests: the order
+  /// changes no decision, only how soon a miss is found).
   void filter(const std::vector<const Halfspace*>& planes, const CGAL::Bbox_3& region, const std::vector<CGAL::Bbox_3>& boxes,
               std::vector<std::size_t>& out) const {
-    for (std::size_t g = 0; g < groups.size(); ++g) {
-      const CGAL::Bbox_3& gb = groups[g];
-      if (!CGAL::do_overlap(region, gb)) continue;
-      bool misses = false;
-      for (const Halfspace* h : planes)
-        if (upper_bound_on_boxes_in(*h, gb) < 0) {
-          misses = true;
-          break;
+    struct Plane {
+      double nd[3], od[3], an[3], ao[3], slack;
+      bool up[3];  // n~_m >= 0: the box's corner takes the max along m
+    };
+    Plane local[16];
+    std::vector<Plane> heap;
+    Plane* ps = local;
+    if (planes.size() > 16) heap.resize(planes.size()), ps = heap.data();
+    const std::size_t np = planes.size();
+    for (std::size_t k = 0; k < np; ++k) {
+      const Halfspace& h = *planes[k];
+      for (int m = 0; m < 3; ++m) {
+        ps[k].nd[m] = h.nd[m], ps[k].od[m] = h.od[m], ps[k].an[m] = std::fabs(h.nd[m]), ps[k].ao[m] = std::fabs(h.od[m]);
+        ps[k].up[m] = h.nd[m] >= 0;
+      }
+      ps[k].slack = h.slack;
+    }
+    auto to_front = [&](std::size_t k) {
+      if (k > 0) std::swap(ps[0], ps[k]);
+    };
+    auto box_misses = [&](const CGAL::Bbox_3& b) {  // !box_may_meet(planes, region, b)
+      if (!CGAL::do_overlap(region, b)) return true;
+      for (std::size_t k = 0; k < np; ++k) {
+        const Plane& h = ps[k];
+        double sum = 0, mag = 0;
+        for (int m = 0; m < 3; ++m) {
+          const double c = h.up[m] ? b.max(m) : b.min(m);
+          sum += h.nd[m] * (c - h.od[m]);
+          mag += h.an[m] * (std::fabs(c) + h.ao[m]);
         }
-      if (misses) continue;
+        if (sum + (16 * 0x1p-53 * mag + h.slack + 1e-300) < 0) {
+          to_front(k);
+          return true;
+        }
+      }
+      return false;
+    };
+    auto group_misses = [&](const CGAL::Bbox_3& g) {  // upper_bound_on_boxes_in < 0 for some plane
+      if (!CGAL::do_overlap(region, g)) return true;
+      for (std::size_t k = 0; k < np; ++k) {
+        const Plane& h = ps[k];
+        double sum = 0, mag = 0;
+        for (int m = 0; m < 3; ++m) {
+          const double c = h.up[m] ? g.max(m) : g.min(m);
+          sum += h.nd[m] * (c - h.od[m]);
+          mag += h.an[m] * (std::max(std::fabs(g.min(m)), std::fabs(g.max(m))) + h.ao[m]);
+        }
+        if (sum + (16 * 0x1p-53 * mag + h.slack + 1e-300) < 0) {
+          to_front(k);
+          return true;
+        }
+      }
+      return false;
+    };
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      if (group_misses(groups[g])) continue;
       for (std::size_t i = g * kGroup; i < std::min(ids.size(), (g + 1) * kGroup); ++i)
-        if (box_may_meet(planes, region, boxes[ids[i]])) out.push_back(ids[i]);
+        if (!box_misses(boxes[ids[i]])) out.push_back(ids[i]);
     }
   }
 };

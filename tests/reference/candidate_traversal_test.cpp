@@ -1,5 +1,6 @@
 // The candidate pool's grouped filter (candidate_traversal.h) against the plain filter it stands
-// for: every id through box_may_meet, in order. Random polytopes (exact half-spaces, and pyramid
+// for: every id through box_may_meet, in order (its planes reordered as it goes, and more of them
+// than its local copy holds). Random polytopes (exact half-spaces, and pyramid
 // side planes with their interval slack) and random pools of boxes, many of them thin or touching
 // a plane, so that the groups' bounds decide near zero.
 #include <catch2/catch.hpp>
@@ -57,6 +58,9 @@ TEST_CASE("candidate pool: the grouped filter keeps exactly the ids that box_may
     std::vector<const Halfspace*> planes;
     for (const Halfspace& h : hs)
       if (g() % 4 != 0) planes.push_back(&h);
+    // Some polytopes with more planes than the filter's local copy holds (repeats: the same set).
+    if (trial % 7 == 0 && !planes.empty())
+      while (planes.size() <= 17) planes.push_back(planes[planes.size() % 3 % planes.size()]);
     const double r = 2 + 8 * w(g);
     const CGAL::Bbox_3 region(c[0] - r, c[1] - r, c[2] - r, c[0] + r, c[1] + r, c[2] + r);
     std::vector<std::size_t> plain, grouped;
