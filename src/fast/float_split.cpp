@@ -59,6 +59,24 @@ FloatSplitEstimate float_split(const FastScene& s, const KernelBox& k, const Vec
       const std::size_t none = std::numeric_limits<std::size_t>::max();
       std::vector<PieceShadows> shadows(pieces.size());
       add_view_shadows(s, pieces, k, x, views, 0, {}, opt, shadows);
+      // Largest shadow first on each piece: what it closes is never split again by the rest
+      // (stop_at_view0), so the overlay splits fewer fragments. The order changes the fragments
+      // only within rounding, not the domain.
+      for (std::size_t i = 0; i < pieces.size(); ++i) {
+        PieceShadows& sh = shadows[i];
+        if (sh.whole || sh.rings.size() < 2) continue;
+        std::vector<std::pair<double, std::size_t>> by_area;
+        for (std::size_t r = 0; r < sh.rings.size(); ++r) {
+          std::vector<Pt2<double>> S;
+          for (const Vec3& q : sh.rings[r]) S.push_back(pieces[i].frame.project(q));
+          by_area.emplace_back(-std::fabs(ring_area2(S)), r);
+        }
+        std::stable_sort(by_area.begin(), by_area.end());
+        std::vector<std::vector<Vec3>> rings;
+        std::vector<std::uint32_t> view;
+        for (const auto& [a, r] : by_area) rings.push_back(std::move(sh.rings[r])), view.push_back(sh.view[r]);
+        sh.rings = std::move(rings), sh.view = std::move(view);
+      }
       std::vector<char> closed(pieces.size(), 0);
       std::vector<std::vector<ShadowFragment>> frags0(pieces.size());  // the observer's overlay
       std::vector<std::size_t> rings0(pieces.size(), 0);               // of that many rings

@@ -61,16 +61,15 @@ enum class Shadow { None, Polygon, Whole };
 struct Occluder {
   Triangle T;
   double norm[3];
+  double lo[3], hi[3];  // T's bounding box
   bool v_in_plane;
 };
 
 // The shadow of the occluder O (local coordinates) on R seen from P.v, into `poly`.
 Shadow shadow_of(const Occluder& O, const Pyramid& P, std::vector<Vec3>& poly, std::vector<Vec3>& tmp) {
   const Triangle& T = O.T;
-  for (int m = 0; m < 3; ++m) {
-    const double a = std::min({T[0][m], T[1][m], T[2][m]}), b = std::max({T[0][m], T[1][m], T[2][m]});
-    if (b < P.lo[m] || a > P.hi[m]) return Shadow::None;
-  }
+  for (int m = 0; m < 3; ++m)
+    if (O.hi[m] < P.lo[m] || O.lo[m] > P.hi[m]) return Shadow::None;
   if (O.v_in_plane) return Shadow::None;
   double dmax = -HUGE_VAL;
   for (const auto& q : T) dmax = std::max(dmax, dot(P.n, q - P.p0));
@@ -144,7 +143,10 @@ void cast_on_pieces(const FastScene& s, const std::vector<ClippedPiece>& pieces,
         const Triangle& T = s.triangles[t];
         Occluder& O = local.emplace_back();
         O.T = {T[0] - x, T[1] - x, T[2] - x};
-        for (int m = 0; m < 3; ++m) O.norm[m] = std::sqrt(dot(O.T[m], O.T[m]));
+        for (int m = 0; m < 3; ++m) {
+          O.norm[m] = std::sqrt(dot(O.T[m], O.T[m]));
+          O.lo[m] = std::min({O.T[0][m], O.T[1][m], O.T[2][m]}), O.hi[m] = std::max({O.T[0][m], O.T[1][m], O.T[2][m]});
+        }
         O.v_in_plane = dot(cross(O.T[1] - O.T[0], O.T[2] - O.T[0]), v - O.T[0]) == 0;
       }
   };
