@@ -100,6 +100,35 @@ Shadow shadow_of(const Occluder& O, const Pyramid& P, std::vector<Vec3>& poly, s
   return ring_area(poly) > 0 ? Shadow::Polygon : Shadow::None;
 }
 
+// Consecutive candidates in groups of kGroup with their joint bounding box (local coordinates).
+constexpr std::size_t kGroup = 8;
+struct OccluderGroup {
+  double lo[3], hi[3];
+};
+
+// Whether every occluder of group g certainly gets Shadow::None from shadow_of (the same answer,
+// found once for the group): the group's box misses the pyramid's box, or lies certainly behind
+// the receiver's plane or outside one side plane. "Certainly": the bound of the linear function
+// over the box, computed in double, plus twice an error bound that covers both its own rounding
+// and that of shadow_of's per-vertex value (8u sum |n_m| (|c_m| + |o_m|) each, with |c_m| at most
+// the box's largest |coordinate|), is negative, so every vertex's rounded value is negative too.
+bool group_misses(const OccluderGroup& g, const Pyramid& P) {
+  for (int m = 0; m < 3; ++m)
+    if (g.hi[m] < P.lo[m] || g.lo[m] > P.hi[m]) return true;
+  auto certainly_negative = [&](const Vec3& n, const Vec3& o) {  // max over the box of n . (q - o) < 0
+    double sum = 0, mag = 0;
+    for (int m = 0; m < 3; ++m) {
+      sum += n[m] * ((n[m] >= 0 ? g.hi[m] : g.lo[m]) - o[m]);
+      mag += std::fabs(n[m]) * (std::max(std::fabs(g.lo[m]), std::fabs(g.hi[m])) + std::fabs(o[m]));
+    }
+    return sum + 32 * 0x1p-53 * mag + 1e-300 < 0;
+  };
+  if (certainly_negative(P.n, P.p0)) return true;  // dmax <= 0: on or behind the plane
+  for (const auto& m : P.side)
+    if (certainly_negative(m, P.v)) return true;  // every vertex outside this side plane
+  return false;
+}
+
 // The candidates (ascending scene indices) of view `view` for the pieces [b, e): with the BVH,
 // the triangles in conv(view, the pieces' box) (each pyramid of those pieces lies in it); without,
 // Embree's box query around conv(view, B(x)), at most `limit` (mc-cv's budget).
@@ -135,6 +164,7 @@ void cast_on_pieces(const FastScene& s, const std::vector<ClippedPiece>& pieces,
   const Vec3 v = view - x;
   std::vector<std::size_t> cand;
   std::vector<Occluder> local;
+  std::vector<OccluderGroup> groups;
   auto load = [&](std::size_t b, std::size_t e) {
     cand = candidates(s, pieces, b, e, k, x, view, limit, opt);
     local.clear();
@@ -149,6 +179,13 @@ void cast_on_pieces(const FastScene& s, const std::vector<ClippedPiece>& pieces,
         }
         O.v_in_plane = dot(cross(O.T[1] - O.T[0], O.T[2] - O.T[0]), v - O.T[0]) == 0;
       }
+    groups.clear();
+    for (std::size_t g = 0; g < local.size(); g += kGroup) {
+      OccluderGroup& G = groups.emplace_back();
+      for (int m = 0; m < 3; ++m) G.lo[m] = HUGE_VAL, G.hi[m] = -HUGE_VAL;
+      for (std::size_t c = g; c < std::min(local.size(), g + kGroup); ++c)
+        for (int m = 0; m < 3; ++m) G.lo[m] = std::min(G.lo[m], local[c].lo[m]), G.hi[m] = std::max(G.hi[m], local[c].hi[m]);
+    }
   };
   if (!opt.bvh) load(0, pieces.size());
   std::vector<Vec3> poly, tmp;
@@ -168,6 +205,10 @@ void cast_on_pieces(const FastScene& s, const std::vector<ClippedPiece>& pieces,
       continue;
     }
     for (std::size_t c = 0; c < cand.size() && !per[i].whole; ++c) {
+      if (opt.group_filter && c % kGroup == 0 && group_misses(groups[c / kGroup], P)) {  // none of the group casts
+        c += kGroup - 1;
+        continue;
+      }
       if (cand[c] == pieces[i].triangle) continue;
       const Shadow sh = shadow_of(local[c], P, poly, tmp);
       if (sh == Shadow::Whole || (sh == Shadow::Polygon && per[i].rings.size() >= opt.max_per_piece)) {

@@ -1,10 +1,12 @@
 // shadow_regions: the double-precision shadows of mc-cv against analytic shadows (a square
 // occluder over a floor, central projection by hand), and the overlay's fragments against the
 // areas of overlapping squares (inclusion-exclusion); budgets refuse as documented; with
-// stop_at_view0, a sliver between observer shadows closes (float-split never splits it again).
+// stop_at_view0, a sliver between observer shadows closes (float-split never splits it again);
+// the grouped candidate filter casts the very same shadows as every candidate alone.
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <random>
 
 #include "fast/embree_scene.h"
 #include "fast/shadow_regions.h"
@@ -161,4 +163,48 @@ TEST_CASE("shadow_overlay: with stop_at_view0, a sliver left between observer sh
   // A strip 1/10 wide is not a sliver: the square splits it either way.
   CHECK_FALSE(fast::is_sliver({{0, -1}, {0.1, -1}, {0.1, 1}, {0, 1}}, ring_area2(P.ring), fast::extent(P.ring)));
   CHECK(overlay(0.1, true).second == Approx(0.1).epsilon(1e-12));
+}
+
+TEST_CASE("piece_shadows: the grouped candidate filter casts the same shadows as every candidate alone", "[fast][shadows]") {
+  // Random scenes of small floating triangles over a gridded floor (many candidates per piece,
+  // some on grid planes through the pyramid's apex or touching its side planes), from viewpoints
+  // near and far: the rings of each piece, bit for bit, with and without the groups.
+  std::size_t rings_total = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    CAPTURE(seed);
+    std::mt19937_64 g(seed);
+    std::uniform_real_distribution<double> u(-4, 4), h(0.05, 3);
+    auto grid = [&](double v) { return seed % 3 == 0 ? std::round(4 * v) / 4 : v; };
+    std::vector<Triangle> tris = test::rect_z(-4, 4, -4, 4, 0);
+    for (int i = -3; i < 3; ++i)
+      for (int j = -3; j < 3; ++j) {
+        const auto q = test::rect_z(i, i + 1, j, j + 1, 0);
+        tris.insert(tris.end(), q.begin(), q.end());
+      }
+    for (int t = 0; t < 150; ++t) {
+      const Vec3 c{grid(u(g)), grid(u(g)), grid(h(g))};
+      Triangle T;
+      for (auto& p : T) p = {grid(c[0] + 0.3 * u(g) / 4), grid(c[1] + 0.3 * u(g) / 4), grid(std::max(0.0, c[2] + 0.3 * u(g) / 4))};
+      tris.push_back(T);
+    }
+    fast::EmbreeScene rays(tris);
+    const fast::FastScene s{tris, rays};
+    const KernelBox k{{1 + std::fabs(u(g)) / 2, 1 + std::fabs(u(g)) / 2, 0.5}};
+    const Vec3 x{u(g) / 2, u(g) / 2, 0};
+    const std::vector<Vec3> views{{u(g), u(g), 3.5 + std::fabs(u(g))}, {4 * u(g), 4 * u(g), 0.5 + std::fabs(u(g))}};
+    const auto pieces = fast::box_pieces(s, k, x);
+    fast::ShadowOptions on, off;
+    off.group_filter = false;
+    const auto a = fast::piece_shadows(s, pieces, k, x, views, on);
+    const auto b = fast::piece_shadows(s, pieces, k, x, views, off);
+    REQUIRE(a.size() == b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      CAPTURE(i);
+      CHECK(a[i].whole == b[i].whole);
+      CHECK(a[i].view == b[i].view);
+      REQUIRE(a[i].rings == b[i].rings);
+      rings_total += a[i].rings.size();
+    }
+  }
+  CHECK(rings_total > 100);  // not a comparison of empty shadows
 }
