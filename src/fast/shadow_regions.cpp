@@ -149,7 +149,22 @@ std::vector<std::size_t> candidates(const FastScene& s, const std::vector<Clippe
   }
   Vec3 blo = lo, bhi = hi;  // the bounding box of conv(view, box)
   for (int m = 0; m < 3; ++m) blo[m] = std::min(blo[m], view[m]), bhi[m] = std::max(bhi[m], view[m]);
-  if (opt.bvh) return opt.bvh->in_polytope(view_hull(view, lo, hi), blo, bhi);
+  if (opt.bvh) {
+    std::vector<HalfSpace> hull = view_hull(view, lo, hi);
+    // A block of one piece: its own pyramid too (the very planes of shadow_of, in scene
+    // coordinates), which is often far tighter than the hull over its box (a thin piece, a far
+    // view: 8,980 candidates against 715 shadows on a Sponza floor query). in_polytope leaves out
+    // a box only when it is outside a plane by 1e-9 of its magnitude, far beyond the rounding of
+    // shadow_of's per-vertex tests in local coordinates, which would reject each of its
+    // triangles: the same shadows.
+    Pyramid P;
+    auto normal = [&](const Triangle& RT) { return cross(RT[1] - RT[0], RT[2] - RT[0]); };
+    if (opt.prune && e - b == 1 && make_pyramid(pieces[b], normal(s.triangles[pieces[b].triangle]), view - x, P)) {
+      hull.push_back({P.n, -dot(P.n, P.p0 + x)});  // on v's side of the piece's plane
+      for (const Vec3& m : P.side) hull.push_back({m, -dot(m, view)});
+    }
+    return opt.bvh->in_polytope(hull, blo, bhi);
+  }
   return s.rays.box_candidates(blo, bhi, limit);
 }
 
@@ -205,7 +220,7 @@ void cast_on_pieces(const FastScene& s, const std::vector<ClippedPiece>& pieces,
       continue;
     }
     for (std::size_t c = 0; c < cand.size() && !per[i].whole; ++c) {
-      if (opt.group_filter && c % kGroup == 0 && group_misses(groups[c / kGroup], P)) {  // none of the group casts
+      if (opt.prune && c % kGroup == 0 && group_misses(groups[c / kGroup], P)) {  // none of the group casts
         c += kGroup - 1;
         continue;
       }

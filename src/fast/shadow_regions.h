@@ -39,10 +39,12 @@ struct ShadowOptions {
   /// A piece whose pyramid has fewer than 3 side planes in double (a sliver of no area seen from
   /// v) gets no shadow (true) or goes whole when a shadow reaches v's level (false, mc-cv).
   bool degenerate_unshadowed = false;
-  /// Candidates go through shadow_of in groups of eight whose joint box is tested first, and a
-  /// group that certainly casts nothing (by a bound with a rounding allowance) is skipped whole:
-  /// the same shadows as false (every candidate tested alone, the path the tests compare with).
-  bool group_filter = true;
+  /// Pruning that casts the same shadows: candidates go through the shadow test in groups of eight
+  /// whose joint box is tested first (a group that certainly casts nothing, by a bound with a
+  /// rounding allowance, is skipped whole), and with opt.bvh a block of one piece is traversed by
+  /// its own pyramid too. false: every candidate of the hull over the block's box tested alone
+  /// (the path the tests compare with).
+  bool prune = true;
 };
 
 /// The shadows cast on each piece from each of `views` (views[0] the observer, then the

@@ -2,7 +2,7 @@
 // occluder over a floor, central projection by hand), and the overlay's fragments against the
 // areas of overlapping squares (inclusion-exclusion); budgets refuse as documented; with
 // stop_at_view0, a sliver between observer shadows closes (float-split never splits it again);
-// the grouped candidate filter casts the very same shadows as every candidate alone.
+// the pruned candidates (groups, a one-piece block's pyramid) cast the very same shadows.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -10,6 +10,7 @@
 
 #include "fast/embree_scene.h"
 #include "fast/shadow_regions.h"
+#include "fast/triangle_bvh.h"
 #include "../test_util.h"
 #include "vkd/split_visibility.h"
 
@@ -165,10 +166,12 @@ TEST_CASE("shadow_overlay: with stop_at_view0, a sliver left between observer sh
   CHECK(overlay(0.1, true).second == Approx(0.1).epsilon(1e-12));
 }
 
-TEST_CASE("piece_shadows: the grouped candidate filter casts the same shadows as every candidate alone", "[fast][shadows]") {
+TEST_CASE("piece_shadows: the pruned candidates cast the same shadows as every candidate alone", "[fast][shadows]") {
   // Random scenes of small floating triangles over a gridded floor (many candidates per piece,
   // some on grid planes through the pyramid's apex or touching its side planes), from viewpoints
-  // near and far: the rings of each piece, bit for bit, with and without the groups.
+  // near and far, with Embree's box query and with the BVH (also on each piece alone: a block of
+  // one piece, traversed by its pyramid): the rings of each piece, bit for bit, with and without
+  // ShadowOptions::prune.
   std::size_t rings_total = 0;
   for (std::uint64_t seed = 1; seed <= 30; ++seed) {
     CAPTURE(seed);
@@ -188,23 +191,33 @@ TEST_CASE("piece_shadows: the grouped candidate filter casts the same shadows as
       tris.push_back(T);
     }
     fast::EmbreeScene rays(tris);
+    const fast::TriangleBvh bvh(tris);
     const fast::FastScene s{tris, rays};
     const KernelBox k{{1 + std::fabs(u(g)) / 2, 1 + std::fabs(u(g)) / 2, 0.5}};
     const Vec3 x{u(g) / 2, u(g) / 2, 0};
     const std::vector<Vec3> views{{u(g), u(g), 3.5 + std::fabs(u(g))}, {4 * u(g), 4 * u(g), 0.5 + std::fabs(u(g))}};
-    const auto pieces = fast::box_pieces(s, k, x);
-    fast::ShadowOptions on, off;
-    off.group_filter = false;
-    const auto a = fast::piece_shadows(s, pieces, k, x, views, on);
-    const auto b = fast::piece_shadows(s, pieces, k, x, views, off);
-    REQUIRE(a.size() == b.size());
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      CAPTURE(i);
-      CHECK(a[i].whole == b[i].whole);
-      CHECK(a[i].view == b[i].view);
-      REQUIRE(a[i].rings == b[i].rings);
-      rings_total += a[i].rings.size();
-    }
+    const auto all = fast::box_pieces(s, k, x);
+    std::vector<std::vector<ClippedPiece>> sets{all};
+    for (const ClippedPiece& p : all) sets.push_back({p});
+    for (int with_bvh = 0; with_bvh < 2; ++with_bvh)
+      for (std::size_t si = 0; si < sets.size(); ++si) {
+        if (!with_bvh && si > 0) break;  // Embree's path has no blocks
+        CAPTURE(with_bvh, si);
+        const auto& pieces = sets[si];
+        fast::ShadowOptions on, off;
+        off.prune = false;
+        if (with_bvh) on.bvh = off.bvh = &bvh;
+        const auto a = fast::piece_shadows(s, pieces, k, x, views, on);
+        const auto b = fast::piece_shadows(s, pieces, k, x, views, off);
+        REQUIRE(a.size() == b.size());
+        for (std::size_t i = 0; i < a.size(); ++i) {
+          CAPTURE(i);
+          CHECK(a[i].whole == b[i].whole);
+          CHECK(a[i].view == b[i].view);
+          REQUIRE(a[i].rings == b[i].rings);
+          rings_total += a[i].rings.size();
+        }
+      }
   }
   CHECK(rings_total > 100);  // not a comparison of empty shadows
 }
