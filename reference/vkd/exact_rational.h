@@ -113,13 +113,30 @@ struct Halfspace {
     h.slack = (slack * IVU(1 + 0x1p-50)).sup();  // the margin covers the final rounding of upper_bound_on_box
     return h;
   }
+  // The plane of exact n and o held elsewhere (they must outlive the half-space and its copies):
+  // the intervals and doubles now, the rationals never copied (a receiver's plane: its passes use
+  // only the intervals and the box filter's doubles).
+  static Halfspace of(const Q3& n, const Q3& o) {
+    Halfspace h;
+    h.np_ = &n;
+    h.op_ = &o;
+    for (int m = 0; m < 3; ++m) {
+      h.niu[m] = ivu(n[m]);
+      h.oiu[m] = ivu(o[m]);
+      h.nd[m] = n[m].get_d();
+      h.od[m] = o[m].get_d();
+    }
+    return h;
+  }
   void flip() {  // negation is exact, for the rationals and for their bounds
     neg_ = !neg_;
     if (n_) n_ = Q3{-(*n_)[0], -(*n_)[1], -(*n_)[2]};
+    else if (np_) n_ = Q3{-(*np_)[0], -(*np_)[1], -(*np_)[2]};  // made now: n() stays free of writes
     for (int m = 0; m < 3; ++m) niu[m] = -niu[m], nd[m] = -nd[m];
   }
   // The exact n and o (computed on the first call for a side plane).
   const Q3& n() const {
+    if (!n_ && np_) return *np_;  // of(), not flipped
     if (!n_) {
       const Q3 v = o();
       Q3 c = cross3(sub3(*a_, v), sub3(*b_, v));
@@ -129,6 +146,7 @@ struct Halfspace {
     return *n_;
   }
   const Q3& o() const {
+    if (op_) return *op_;
     if (!o_) o_ = Q3{Q(v_[0]), Q(v_[1]), Q(v_[2])};
     return *o_;
   }
@@ -143,6 +161,7 @@ struct Halfspace {
   Halfspace() = default;
   mutable std::optional<Q3> n_, o_;
   const Q3 *a_ = nullptr, *b_ = nullptr;  // a side plane's inputs
+  const Q3 *np_ = nullptr, *op_ = nullptr;  // of()'s n and o
   Vec3 v_{};
   bool neg_ = false;
 };

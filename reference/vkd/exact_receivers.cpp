@@ -114,14 +114,16 @@ std::vector<Receiver> ExactReference::Impl::receivers(const Q3& lo, const Q3& hi
     }
     r.ring = std::move(ring);
     r.cover_centroid_iv = centroid_iv(r.cover3_iv);
-    r.base.reserve(2);
-    r.base.emplace_back(f.N, f.A);
-    r.base.emplace_back(Q3{-f.N[0], -f.N[1], -f.N[2]}, f.A);
     g.triangle = t;
     g.i = f.i, g.j = f.j;
     for (int m = 0; m < 3; ++m) g.N[m] = f.N[m].get_d(), g.A[m] = f.A[m].get_d();
     for (const auto& p : r.ring) g.ring.push_back({p[0].get_d(), p[1].get_d()});
     r.plane = std::make_shared<const PieceFrame>(std::move(f));  // last: marks r as kept
+    // The plane's half-spaces on the frame's N and A (which live as long as r.plane).
+    r.base.reserve(2);
+    r.base.push_back(Halfspace::of(r.plane->frame.N, r.plane->frame.A));
+    r.base.push_back(r.base[0]);
+    r.base[1].flip();
   }
   if (!rs.empty() && !rs.back().plane) rs.pop_back();
   return rs;
