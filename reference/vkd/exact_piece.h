@@ -29,8 +29,31 @@ using PieceInterval = MpfrInterval<192>;  // the deferred kernel integrals' refi
 inline DDInterval dd_interval(const mpq_class& q) {
   const double hi = q.get_d();
   if (is_double(q)) return DDInterval(hi);
-  const mpq_class rest = q - hi;
-  const double lo = rest.get_d();
+  // rest = q - hi = a/b - M 2^x as one fraction of integers (hi = M 2^x, M of 53 bits), left
+  // uncanonical: mpq_get_d divides, so lo is the same truncated quotient as of the reduced rest
+  // (the gcd and the double's conversion to a rational saved).
+  double lo = 0;
+  if (hi != 0) {
+    thread_local mpq_class rest;
+    thread_local mpz_class m;
+    int ex;
+    const double fr = std::frexp(hi, &ex);
+    mpz_set_d(m.get_mpz_t(), std::ldexp(fr, 53));  // hi = m 2^(ex - 53), m an integer
+    const long x = long(ex) - 53;
+    mpz_ptr rn = mpq_numref(rest.get_mpq_t()), rd = mpq_denref(rest.get_mpq_t());
+    if (x >= 0) {
+      mpz_mul(rn, m.get_mpz_t(), q.get_den_mpz_t());
+      mpz_mul_2exp(rn, rn, mp_bitcnt_t(x));
+      mpz_sub(rn, q.get_num_mpz_t(), rn);
+      mpz_set(rd, q.get_den_mpz_t());
+    } else {
+      mpz_mul(rd, m.get_mpz_t(), q.get_den_mpz_t());
+      mpz_mul_2exp(rn, q.get_num_mpz_t(), mp_bitcnt_t(-x));
+      mpz_sub(rn, rn, rd);
+      mpz_mul_2exp(rd, q.get_den_mpz_t(), mp_bitcnt_t(-x));
+    }
+    lo = mpq_get_d(rest.get_mpq_t());
+  }
   return DDInterval::around(DD::fast_two_sum(hi, lo), std::fabs(lo) * 0x1p-52 + 0x1p-1000);
 }
 

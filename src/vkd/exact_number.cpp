@@ -2,6 +2,7 @@
 
 #include <mpfr.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <vector>
 
@@ -187,7 +188,30 @@ bool SqrtSum::is_zero() const {
 
 ReducedNorm reduced_norm(const mpq_class v[3]) {
   // sqrt(a/b) = sqrt(a b) / b
-  const mpq_class r = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  mpq_class r;
+  if (mpz_popcount(v[0].get_den_mpz_t()) == 1 && mpz_popcount(v[1].get_den_mpz_t()) == 1 &&
+      mpz_popcount(v[2].get_den_mpz_t()) == 1) {
+    // Denominators 2^e_m (a plane normal of double inputs): r = sum (a_m 2^(e - e_m))^2 / 2^2e
+    // with e = max e_m, in integers, and the common powers of two cancelled: the canonical
+    // rational that the sum of squares gives, without its gcds.
+    long e = 0;
+    long em[3];
+    for (int m = 0; m < 3; ++m) em[m] = long(mpz_scan1(v[m].get_den_mpz_t(), 0)), e = std::max(e, em[m]);
+    mpz_class& S = r.get_num();
+    mpz_class t;
+    for (int m = 0; m < 3; ++m) {
+      mpz_mul_2exp(t.get_mpz_t(), v[m].get_num_mpz_t(), mp_bitcnt_t(e - em[m]));
+      mpz_addmul(S.get_mpz_t(), t.get_mpz_t(), t.get_mpz_t());
+    }
+    if (S != 0) {
+      const long z = std::min(long(mpz_scan1(S.get_mpz_t(), 0)), 2 * e);
+      mpz_tdiv_q_2exp(S.get_mpz_t(), S.get_mpz_t(), mp_bitcnt_t(z));
+      mpz_set_ui(r.get_den_mpz_t(), 1);
+      mpz_mul_2exp(r.get_den_mpz_t(), r.get_den_mpz_t(), mp_bitcnt_t(2 * e - z));
+    }
+  } else {
+    r = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  }
   ReducedNorm out;
   if (r == 0) return out;  // radicand 0
   out.radicand = r.get_num() * r.get_den();

@@ -124,3 +124,24 @@ TEST_CASE("exact pieces: the double-double enclosure holds the exact area, holes
   CHECK(checked > 250);
   CHECK(positive == checked);  // areas of order 1 with radii ~1e-25: each one certain
 }
+
+TEST_CASE("exact pieces: dd_interval holds its rational, with the low part of the rational remainder", "[reference][piece]") {
+  // The enclosure of a rational (double-double midpoint hi + lo, hi its truncated double and lo
+  // that of q - hi, computed as one uncanonical fraction) holds q, and lo is the remainder's
+  // truncated double computed in canonical rationals; quotients of doubles (the frames' alpha,
+  // beta, gamma), tiny and huge magnitudes, negatives, exact doubles.
+  std::mt19937_64 g(20261223);
+  for (int trial = 0; trial < 4000; ++trial) {
+    auto dbl = [&] { return std::ldexp(double(std::int64_t(g() % (1ull << 53)) - (1ll << 52)), int(g() % 120) - 90); };
+    Q q = trial % 7 == 0 ? Q(dbl()) : Q(dbl()) / Q(dbl() == 0 ? 1.0 : dbl());
+    if (trial % 11 == 0) q = Q(long(g() % 1000) + 1, long(g() % 997) + 2), q.canonicalize();
+    if (!std::isfinite(q.get_d()) || q.get_d() == 0) continue;
+    CAPTURE(trial, q.get_str());
+    const DDInterval x = dd_interval(q);
+    REQUIRE(holds(x, q));
+    const double hi = q.get_d();
+    const Q rest = q - Q(hi);
+    CHECK(x.mid().hi + x.mid().lo == hi + rest.get_d());
+    if (!is_double(q)) CHECK(Q(x.mid().hi) + Q(x.mid().lo) == Q(hi) + Q(rest.get_d()));
+  }
+}

@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <random>
 
 using vkd::SqrtSum;
 
@@ -177,4 +179,32 @@ TEST_CASE("SqrtSum deferred terms: a refinable enclosure is refined before anyth
   CHECK_FALSE(z.is_zero());
   CHECK(refines == 1);
   CHECK(calls == 0);
+}
+
+TEST_CASE("reduced_norm: the integer path for power-of-two denominators equals the rational formula", "[exact_number]") {
+  // |v| = scale sqrt(radicand) against SqrtSum::add(1, v . v) (the plain path: v . v in
+  // rationals, reduced there), term for term, and scale^2 radicand = v . v exactly; on plane
+  // normals of double inputs (denominators powers of two, integers, zeros, negatives) and on
+  // general rationals (reduced_norm's other path).
+  std::mt19937_64 g(20261223);
+  int nonzero = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    mpq_class v[3];
+    for (auto& c : v) {
+      const int kind = int(g() % 5);
+      if (kind == 0) c = 0;
+      else if (kind < 4) c = mpq_class(std::ldexp(double(std::int64_t(g() % (1ull << 53)) - (1ll << 52)), -int(g() % 80)));
+      else c = mpq_class(long(g() % 2001) - 1000, long(g() % 999) + 1), c.canonicalize();
+    }
+    CAPTURE(trial, v[0].get_str(), v[1].get_str(), v[2].get_str());
+    const mpq_class r = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    const vkd::ReducedNorm n = vkd::reduced_norm(v);
+    SqrtSum a, b;
+    a.add(1, r);
+    b.add_times_norm(1, n);
+    REQUIRE(a.terms() == b.terms());
+    REQUIRE(n.scale * n.scale * mpq_class(n.radicand) == r);
+    nonzero += r != 0;
+  }
+  CHECK(nonzero > 2000);
 }
