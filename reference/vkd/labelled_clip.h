@@ -42,8 +42,18 @@ inline void clip_labelled(LabelledRing& r, const std::array<Q, 3>& c) {
     r = std::move(out);
     return;
   }
+  // A line of the box in the frame's projection (axis a: c = (+-1 on a, 0, c2), p_a = -+c2) takes
+  // f = +-p_a + c2 and cuts at p_a = that bound, which is what the general formulas give exactly
+  // (p_i + t (p_j - p_i) on axis a is p_i,a - (p_i,a - bound) = bound): the same rationals, fewer
+  // products and gcds.
+  auto unit = [](const Q& q) { return q == 1 ? 1 : q == -1 ? -1 : 0; };
+  const int axis = c[1] == 0 && unit(c[0]) != 0 ? 0 : c[0] == 0 && unit(c[1]) != 0 ? 1 : -1;
+  const int sign = axis < 0 ? 0 : unit(c[std::size_t(axis)]);
   std::vector<Q> f(n);
-  for (std::size_t i = 0; i < n; ++i) f[i] = c[0] * poly[i][0] + c[1] * poly[i][1] + c[2];
+  for (std::size_t i = 0; i < n; ++i)
+    if (axis < 0) f[i] = c[0] * poly[i][0] + c[1] * poly[i][1] + c[2];
+    else if (sign > 0) f[i] = poly[i][std::size_t(axis)] + c[2];
+    else f[i] = c[2] - poly[i][std::size_t(axis)];
   out.ring.reserve(n + 1);
   out.lines.reserve(n + 1);
   out.vertices.reserve(n + 1);
@@ -62,7 +72,15 @@ inline void clip_labelled(LabelledRing& r, const std::array<Q, 3>& c) {
     if (f[i] >= 0) emit(poly[i], f[i] == 0 && f[j] < 0 ? -1 : r.lines[i], r.vertices[i]);
     if ((f[i] > 0 && f[j] < 0) || (f[i] < 0 && f[j] > 0)) {
       const Q t = f[i] / (f[i] - f[j]);
-      emit(QP2{poly[i][0] + t * (poly[j][0] - poly[i][0]), poly[i][1] + t * (poly[j][1] - poly[i][1])}, f[i] > 0 ? -1 : r.lines[i], -1);
+      QP2 p;
+      if (axis < 0) {
+        p = QP2{poly[i][0] + t * (poly[j][0] - poly[i][0]), poly[i][1] + t * (poly[j][1] - poly[i][1])};
+      } else {
+        const std::size_t a = std::size_t(axis), o = 1 - a;
+        p[a] = sign > 0 ? Q(-c[2]) : c[2];
+        p[o] = poly[i][o] + t * (poly[j][o] - poly[i][o]);
+      }
+      emit(p, f[i] > 0 ? -1 : r.lines[i], -1);
     }
   }
   while (out.ring.size() > 1 && out.ring.front() == out.ring.back()) {
