@@ -20,7 +20,14 @@ namespace vkd::exact_detail {
 /// where rational arithmetic reduces every intermediate sum and product. The integers live in a
 /// per-thread scratch that keeps its limbs from one triangle to the next (no allocation). False,
 /// like init, when the triangle is degenerate (N = 0). Exact throughout.
-inline bool exact_frame(const Triangle& t, PlaneFrame<mpq_class>& f) {
+/// The integers behind exact_frame's result: N = n 2^2E, A = p0 2^E for the integer vector p0,
+/// and dot = n . p0 (so alpha = -n_i / n_k, beta = -n_j / n_k, gamma = dot 2^E / n_k).
+struct FrameIntegers {
+  mpz_class n[3], dot;
+  long E = 0;
+};
+
+inline bool exact_frame(const Triangle& t, PlaneFrame<mpq_class>& f, FrameIntegers* ints = nullptr) {
   struct Scratch {
     mpz_class p[3][3], d1[3], d2[3], n[3], dot;
   };
@@ -89,7 +96,39 @@ inline bool exact_frame(const Triangle& t, PlaneFrame<mpq_class>& f) {
   mpz_addmul(s.dot.get_mpz_t(), s.n[1].get_mpz_t(), s.p[0][1].get_mpz_t());
   mpz_addmul(s.dot.get_mpz_t(), s.n[2].get_mpz_t(), s.p[0][2].get_mpz_t());
   quotient_of(f.gamma, s.dot, s.n[f.k], false, E);
+  if (ints) {
+    for (int m = 0; m < 3; ++m) ints->n[m] = s.n[m];
+    ints->dot = s.dot;
+    ints->E = E;
+  }
   return true;
+}
+
+/// f.lift(q), the very same canonical rationals, for a frame made by exact_frame with `ints` and a
+/// point whose coordinates have power-of-two denominators (doubles, sums of doubles): the lifted
+/// coordinate alpha a + beta b + gamma = (-n_i a - n_j b + dot 2^E) / n_k in integers at a common
+/// power of two, reduced once, where rational arithmetic reduces every product and sum. Other
+/// points go to f.lift. Exact throughout.
+inline std::array<mpq_class, 3> exact_lift(const PlaneFrame<mpq_class>& f, const FrameIntegers& ints, const Pt2<mpq_class>& q) {
+  if (mpz_popcount(q[0].get_den_mpz_t()) != 1 || mpz_popcount(q[1].get_den_mpz_t()) != 1) return f.lift(q);
+  thread_local mpz_class t;
+  std::array<mpq_class, 3> p;
+  p[std::size_t(f.i)] = q[0];
+  p[std::size_t(f.j)] = q[1];
+  const long ea = long(mpz_scan1(q[0].get_den_mpz_t(), 0)), eb = long(mpz_scan1(q[1].get_den_mpz_t(), 0));
+  const long e = std::max({ea, eb, -ints.E, 0L});
+  mpq_class& k = p[std::size_t(f.k)];
+  mpz_ptr num = mpq_numref(k.get_mpq_t()), den = mpq_denref(k.get_mpq_t());
+  mpz_mul_2exp(num, ints.dot.get_mpz_t(), mp_bitcnt_t(ints.E + e));  // dot 2^(E + e)
+  mpz_mul(t.get_mpz_t(), ints.n[f.i].get_mpz_t(), q[0].get_num_mpz_t());
+  mpz_mul_2exp(t.get_mpz_t(), t.get_mpz_t(), mp_bitcnt_t(e - ea));
+  mpz_sub(num, num, t.get_mpz_t());  // - n_i a 2^e
+  mpz_mul(t.get_mpz_t(), ints.n[f.j].get_mpz_t(), q[1].get_num_mpz_t());
+  mpz_mul_2exp(t.get_mpz_t(), t.get_mpz_t(), mp_bitcnt_t(e - eb));
+  mpz_sub(num, num, t.get_mpz_t());  // - n_j b 2^e
+  mpz_mul_2exp(den, ints.n[f.k].get_mpz_t(), mp_bitcnt_t(e));  // n_k 2^e
+  k.canonicalize();  // the sign to the numerator, one gcd
+  return p;
 }
 
 }  // namespace vkd::exact_detail

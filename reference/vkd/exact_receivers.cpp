@@ -42,7 +42,8 @@ std::vector<Receiver> ExactReference::Impl::receivers(const Q3& lo, const Q3& hi
     r.t = t;
     const Triangle& td = scene.triangles[t];
     PlaneFrame<Q> f;
-    if (!exact_frame(td, f)) continue;  // degenerate triangle: zero area
+    thread_local FrameIntegers fint;  // the frame's integers, for the cover's lifts
+    if (!exact_frame(td, f, &fint)) continue;  // degenerate triangle: zero area
     QTri tr = qtri(t);
     QRing tri_ring = f.ccw_ring(tr);
     // A triangle inside the closed box is its own clipped ring: the six half-planes keep every
@@ -97,7 +98,7 @@ std::vector<Receiver> ExactReference::Impl::receivers(const Q3& lo, const Q3& hi
       Q b0 = std::max(lo[f.j], std::min({tri_ring[0][1], tri_ring[1][1], tri_ring[2][1]}));
       Q b1 = std::min(hi[f.j], std::max({tri_ring[0][1], tri_ring[1][1], tri_ring[2][1]}));
       r.cover = {{a0, b0}, {a1, b0}, {a1, b1}, {a0, b1}};
-      for (const auto& p : r.cover) r.cover3.push_back(f.lift(p));
+      for (const auto& p : r.cover) r.cover3.push_back(exact_lift(f, fint, p));  // = f.lift(p)
       // The guide's ring in 3-D: lifted in double (a hint, cover_guess.h).
       const double al = f.alpha.get_d(), be = f.beta.get_d(), ga = f.gamma.get_d();
       for (const auto& p : ring) {

@@ -2,7 +2,8 @@
 // per-thread scratch) against PlaneFrame<mpq_class>::init on the vertices' rationals (the
 // definition, in plain rational arithmetic): every field equal, on random triangles over a wide
 // range of magnitudes, with zero coordinates, shared and repeated vertices, collinear and
-// axis-aligned triangles, and ties between the largest normal components.
+// axis-aligned triangles, and ties between the largest normal components; exact_lift against the
+// frame's rational lift, canonical form included.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -76,4 +77,38 @@ TEST_CASE("exact_frame equals the rational frame of the vertices", "[exact_frame
   require_same({Vec3{0, 0, 0}, Vec3{1, 0, 1}, Vec3{0, 1, 1}});   // N = (-1, -1, 1)
   require_same({Vec3{0, 0, 0}, Vec3{1, 1, 0}, Vec3{0, 1, 1}});   // N = (1, -1, 1)
   require_same({Vec3{0, 0, 0}, Vec3{0, 0, 0}, Vec3{0, 0, 0}});   // degenerate
+}
+
+TEST_CASE("exact_lift equals the rational frame's lift", "[exact_frame]") {
+  // Points of power-of-two denominators (doubles, sums and differences of two doubles: the box's
+  // bounds x +- h) and others (the fallback), on the frames of random triangles over a wide range.
+  std::mt19937_64 g(20261223);
+  int lifted = 0;
+  for (auto [lo, hi] : {std::pair{-3, 3}, std::pair{-60, 60}, std::pair{-300, 300}}) {
+    for (int trial = 0; trial < 400; ++trial) {
+      Triangle t;
+      for (auto& p : t)
+        for (double& c : p) c = random_coordinate(g, lo, hi);
+      PlaneFrame<Q> f;
+      FrameIntegers ints;
+      if (!exact_frame(t, f, &ints)) continue;
+      for (int k = 0; k < 4; ++k) {
+        Pt2<Q> q;
+        for (auto& c : q) {
+          c = Q(random_coordinate(g, lo, hi));
+          if (k == 1) c += Q(random_coordinate(g, lo, hi));
+          if (k == 2) c -= Q(random_coordinate(g, lo, hi));
+          if (k == 3 && (g() & 1)) c /= 3;  // not a power of two: f.lift's own path
+        }
+        CAPTURE(trial, k, q[0].get_str(), q[1].get_str());
+        const std::array<Q, 3> want = f.lift(q), got = exact_lift(f, ints, q);
+        for (int m = 0; m < 3; ++m) {
+          REQUIRE(got[std::size_t(m)] == want[std::size_t(m)]);
+          REQUIRE(got[std::size_t(m)].get_den() == want[std::size_t(m)].get_den());
+        }
+        ++lifted;
+      }
+    }
+  }
+  CHECK(lifted > 3000);
 }
