@@ -12,14 +12,6 @@
 
 namespace vkd::exact_detail {
 
-/// The frame that PlaneFrame<mpq_class>::init gives on the rationals of triangle t's vertices
-/// (the very same canonical numbers: A = t[0], N = (t[1] - t[0]) x (t[2] - t[0]), k, i, j, and
-/// alpha = -N_i / N_k, beta = -N_j / N_k, gamma = N . A / N_k), computed on integers: with 2^E the
-/// smallest unit in the last place among the nine coordinates, every coordinate is an integer
-/// times 2^E, N an integer cross product times 2^2E, and each quotient is reduced once (one gcd),
-/// where rational arithmetic reduces every intermediate sum and product. The integers live in a
-/// per-thread scratch that keeps its limbs from one triangle to the next (no allocation). False,
-/// like init, when the triangle is degenerate (N = 0). Exact throughout.
 /// The integers behind exact_frame's result: N = n 2^2E, A = p0 2^E for the integer vector p0,
 /// and dot = n . p0 (so alpha = -n_i / n_k, beta = -n_j / n_k, gamma = dot 2^E / n_k).
 struct FrameIntegers {
@@ -27,6 +19,15 @@ struct FrameIntegers {
   long E = 0;
 };
 
+/// The frame that PlaneFrame<mpq_class>::init gives on the rationals of triangle t's vertices
+/// (the very same canonical numbers: A = t[0], N = (t[1] - t[0]) x (t[2] - t[0]), k, i, j, and
+/// alpha = -N_i / N_k, beta = -N_j / N_k, gamma = N . A / N_k), computed on integers: with 2^E the
+/// smallest unit in the last place among the nine coordinates, every coordinate is an integer
+/// times 2^E, N an integer cross product times 2^2E, and each quotient is reduced once (one gcd),
+/// where rational arithmetic reduces every intermediate sum and product. The integers live in a
+/// per-thread scratch that keeps its limbs from one triangle to the next (no allocation). False,
+/// like init, when the triangle is degenerate (N = 0). `ints`, when given, receives the integers
+/// behind the frame (for exact_lift). Exact throughout.
 inline bool exact_frame(const Triangle& t, PlaneFrame<mpq_class>& f, FrameIntegers* ints = nullptr) {
   struct Scratch {
     mpz_class p[3][3], d1[3], d2[3], n[3], dot;
