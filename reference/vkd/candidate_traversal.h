@@ -85,7 +85,9 @@ struct CandidatePool {
     auto to_front = [&](std::size_t k) {
       if (k > 0) std::swap(ps[0], ps[k]);
     };
-    auto box_misses = [&](const CGAL::Bbox_3& b) {  // !box_may_meet(planes, region, b)
+    // !box_may_meet(planes, region, b) for a member's box; for a group's box (whole), whether
+    // upper_bound_on_boxes_in < 0 for some plane: the magnitude then takes max(|min_m|, |max_m|).
+    auto misses = [&](const CGAL::Bbox_3& b, bool whole) {
       if (!CGAL::do_overlap(region, b)) return true;
       for (std::size_t k = 0; k < np; ++k) {
         const Plane& h = ps[k];
@@ -93,24 +95,7 @@ struct CandidatePool {
         for (int m = 0; m < 3; ++m) {
           const double c = h.up[m] ? b.max(m) : b.min(m);
           sum += h.nd[m] * (c - h.od[m]);
-          mag += h.an[m] * (std::fabs(c) + h.ao[m]);
-        }
-        if (sum + (16 * 0x1p-53 * mag + h.slack + 1e-300) < 0) {
-          to_front(k);
-          return true;
-        }
-      }
-      return false;
-    };
-    auto group_misses = [&](const CGAL::Bbox_3& g) {  // upper_bound_on_boxes_in < 0 for some plane
-      if (!CGAL::do_overlap(region, g)) return true;
-      for (std::size_t k = 0; k < np; ++k) {
-        const Plane& h = ps[k];
-        double sum = 0, mag = 0;
-        for (int m = 0; m < 3; ++m) {
-          const double c = h.up[m] ? g.max(m) : g.min(m);
-          sum += h.nd[m] * (c - h.od[m]);
-          mag += h.an[m] * (std::max(std::fabs(g.min(m)), std::fabs(g.max(m))) + h.ao[m]);
+          mag += h.an[m] * ((whole ? std::max(std::fabs(b.min(m)), std::fabs(b.max(m))) : std::fabs(c)) + h.ao[m]);
         }
         if (sum + (16 * 0x1p-53 * mag + h.slack + 1e-300) < 0) {
           to_front(k);
@@ -120,9 +105,9 @@ struct CandidatePool {
       return false;
     };
     for (std::size_t g = 0; g < groups.size(); ++g) {
-      if (group_misses(groups[g])) continue;
+      if (misses(groups[g], true)) continue;
       for (std::size_t i = g * kGroup; i < std::min(ids.size(), (g + 1) * kGroup); ++i)
-        if (!box_misses(boxes[ids[i]])) out.push_back(ids[i]);
+        if (!misses(boxes[ids[i]], false)) out.push_back(ids[i]);
     }
   }
 };
