@@ -269,8 +269,9 @@ constexpr int kSetRounds = 5;
 // triangles clipped to B(x)) and the correct rounding of F(B): the part of every exact query that
 // no visibility work can avoid (its time against mc's says how much of the exact/mc budget is
 // left for visibility); `values` is then {F(B)}.
+// `stats`: where to leave the query's work counts (ExactStats: receivers, passes).
 double exact_time(const ExactReference& ref, const Case& c, const Query& q, std::vector<double>* values = nullptr,
-                  bool views = true) {
+                  bool views = true, ExactStats* stats = nullptr) {
   auto t0 = Clock::now();
   const ExactQueryResult r =
       views ? ref.query(c.kernel, q.x, c.observer, q.ancestors, {}) : ref.query(c.kernel, q.x, std::nullopt, {}, {});
@@ -282,6 +283,7 @@ double exact_time(const ExactReference& ref, const Case& c, const Query& q, std:
   const double t = since(t0);
   if (!(sink >= 0)) std::printf("    (negative factor?)\n");
   if (values) *values = std::move(v);
+  if (stats) *stats = r.stats;
   return t;
 }
 
@@ -305,11 +307,12 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
   std::vector<double> e(nq, HUGE_VAL), tf(nq, HUGE_VAL), m(nq, HUGE_VAL), ef(nq, HUGE_VAL);
   std::vector<std::vector<double>> ev(nq), evf(nq);  // the factors of the whole query, and F(B) alone
   std::vector<fast::FloatSplitEstimate> fs(nq);
+  std::vector<ExactStats> st(nq);  // each query's work counts (the same in every round)
   const int reps = 10;
   for (int round = 0; round < kSetRounds; ++round)
     for (std::size_t qi = 0; qi < nq; ++qi) {
       const Query& q = c.queries[qi];
-      one.execute([&] { e[qi] = std::min(e[qi], exact_time(ref, c, q, &ev[qi])); });
+      one.execute([&] { e[qi] = std::min(e[qi], exact_time(ref, c, q, &ev[qi], true, &st[qi])); });
       one.execute([&] { ef[qi] = std::min(ef[qi], exact_time(ref, c, q, &evf[qi], false)); });
       // float-split on the same query (one core)
       const auto tf0 = Clock::now();
@@ -365,6 +368,23 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
   std::printf("[6] %s float-split: %.3g s in all against exact's %.3g s (exact / float-split %.1f), median %.3g s; "
               "%zu failures; largest error against exact %.2g\n",
               label.c_str(), sf, se, se / sf, median(tf), fs_fail, fs_err);
+  // What the median threshold (exact/mc <= 25) leaves per receiver and per pass, against
+  // what exact and float-split (the same method in plain doubles, no exact arithmetic at all)
+  // spend; the medians are over the queries (a query's receivers and passes from ExactStats).
+  std::vector<double> fsm(nq), er(nq), ep(nq), fr(nq), br(nq), bp(nq);
+  for (std::size_t i = 0; i < nq; ++i) {
+    const double nrec = double(std::max<std::size_t>(1, st[i].receivers)), npass = double(std::max<std::size_t>(1, st[i].passes));
+    fsm[i] = tf[i] / m[i];
+    er[i] = 1e6 * e[i] / nrec;
+    ep[i] = 1e6 * (e[i] - ef[i]) / npass;
+    fr[i] = 1e6 * tf[i] / nrec;
+    br[i] = 1e6 * 25 * m[i] / nrec;
+    bp[i] = 1e6 * std::max(0.0, 25 * m[i] - ef[i]) / npass;
+  }
+  std::printf("[6] %s against the threshold: float-split/mc median %.1f, total %.1f; per receiver (median over the queries) "
+              "exact %.1f us, float-split %.1f us, 25 x mc %.1f us; per pass, exact less F(B) %.1f us against what 25 x mc "
+              "leaves after F(B), %.1f us\n",
+              label.c_str(), median(fsm), sf / sm, median(er), median(fr), median(br), median(ep), median(bp));
 }
 
 // The set as a case file (so that `vkd factor` can run it), next to the benchmark's binary.
