@@ -368,6 +368,35 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
   std::printf("[6] %s float-split: %.3g s in all against exact's %.3g s (exact / float-split %.1f), median %.3g s; "
               "%zu failures; largest error against exact %.2g\n",
               label.c_str(), sf, se, se / sf, median(tf), fs_fail, fs_err);
+  // mc at matched accuracy: the samples that mc needs for a relative standard deviation of 1e-3
+  // on the observer factor (the sd of kSeeds estimates at 512 samples, relative to exact's
+  // factor, scaled by 1 / sqrt(samples)), and their time extrapolated linearly from mc's at 512
+  // (\warning an extrapolation: mc's time per sample is constant beyond ~512 samples, measured up
+  // to 2^20 on the centroid set), against exact's.
+  constexpr int kSeeds = 40;
+  std::vector<double> need(nq), tneed(nq), ratio3(nq);
+  for (std::size_t qi = 0; qi < nq; ++qi) {
+    const Query& q = c.queries[qi];
+    double s1 = 0, s2 = 0;
+    for (int seed = 0; seed < kSeeds; ++seed) {
+      const std::vector<double> f = fast::factor_values(
+          mc->estimate({c.scene.triangles, rays}, c.kernel, q.x, c.observer, q.ancestors, qi, {512, std::uint64_t(1000 + seed)}));
+      const double o = f.size() > 1 ? f[1] : f[0];
+      s1 += o, s2 += o * o;
+    }
+    const double mean = s1 / kSeeds, sd = std::sqrt(std::max(0.0, (s2 - kSeeds * mean * mean) / (kSeeds - 1)));
+    const double ex = ev[qi].size() > 1 ? ev[qi][1] : ev[qi][0];
+    const double rel = ex != 0 ? sd / std::fabs(ex) : HUGE_VAL;
+    need[qi] = 512 * (rel / 1e-3) * (rel / 1e-3);
+    tneed[qi] = m[qi] * need[qi] / 512;
+    ratio3[qi] = e[qi] / tneed[qi];
+  }
+  std::printf("[6] %s at matched accuracy: mc needs %.3g..%.3g samples for a relative sd of 1e-3 on the observer factor "
+              "(median %.3g; %d seeds at 512), %.3g..%.3g s extrapolated; exact / that mc median %.3g, largest %.3g\n",
+              label.c_str(), *std::min_element(need.begin(), need.end()), *std::max_element(need.begin(), need.end()),
+              median(need), kSeeds, *std::min_element(tneed.begin(), tneed.end()), *std::max_element(tneed.begin(), tneed.end()),
+              median(ratio3),
+              *std::max_element(ratio3.begin(), ratio3.end()));
   // What the median threshold (exact/mc <= 25) leaves per receiver and per pass, against
   // what exact and float-split (the same method in plain doubles, no exact arithmetic at all)
   // spend; the medians are over the queries (a query's receivers and passes from ExactStats).
