@@ -371,8 +371,8 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
   // mc at matched accuracy: the samples that mc needs for a relative standard deviation of 1e-3
   // on the observer factor (the sd of kSeeds estimates at 512 samples, relative to exact's
   // factor, scaled by 1 / sqrt(samples)), and their time extrapolated linearly from mc's at 512
-  // (\warning an extrapolation: mc's time per sample is constant beyond ~512 samples, measured up
-  // to 2^20 on the centroid set), against exact's.
+  // (\warning an extrapolation: on the centroid set, one run, mc's time per sample stayed within
+  // ~15% of its value at 512 from 2^16 to 2^20 samples), against exact's.
   constexpr int kSeeds = 40;
   std::vector<double> need(nq), tneed(nq), ratio3(nq);
   for (std::size_t qi = 0; qi < nq; ++qi) {
