@@ -370,7 +370,8 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
               label.c_str(), sf, se, se / sf, median(tf), fs_fail, fs_err);
   // mc at matched accuracy: the samples that mc needs for a relative standard deviation of 1e-3
   // on the observer factor (the sd of kSeeds estimates at 512 samples, relative to exact's
-  // factor, scaled by 1 / sqrt(samples)), and their time extrapolated linearly from mc's at 512
+  // factor, scaled by 1 / sqrt(samples); from 40 estimates the sd itself is known to about +-11%,
+  // the samples to about +-23%), and their time extrapolated linearly from mc's at 512
   // (\warning an extrapolation: on the centroid set, one run, mc's time per sample stayed within
   // ~15% of its value at 512 from 2^16 to 2^20 samples), against exact's.
   constexpr int kSeeds = 40;
@@ -395,8 +396,7 @@ void bench_query_set(const Case& c, const std::string& label, const fast::Embree
               "(median %.3g; %d seeds at 512), %.3g..%.3g s extrapolated; exact / that mc median %.3g, largest %.3g\n",
               label.c_str(), *std::min_element(need.begin(), need.end()), *std::max_element(need.begin(), need.end()),
               median(need), kSeeds, *std::min_element(tneed.begin(), tneed.end()), *std::max_element(tneed.begin(), tneed.end()),
-              median(ratio3),
-              *std::max_element(ratio3.begin(), ratio3.end()));
+              median(ratio3), *std::max_element(ratio3.begin(), ratio3.end()));
   // What the median threshold (exact/mc <= 25) leaves per receiver and per pass, against
   // what exact and float-split (the same method in plain doubles, no exact arithmetic at all)
   // spend; the medians are over the queries (a query's receivers and passes from ExactStats).
